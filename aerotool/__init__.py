@@ -1,0 +1,3 @@
+"""aerotool: longitudinal flight dynamics from the shell."""
+
+__version__ = "0.1.0"

@@ -1,0 +1,5 @@
+"""``python -m aerotool``."""
+
+from aerotool.cli.app import main
+
+main()

@@ -1,0 +1,1 @@
+"""Bundled aircraft files (data only)."""

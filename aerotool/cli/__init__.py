@@ -1,0 +1,1 @@
+"""Command-line layer: one module per subcommand, each thin (parse, one core call, render)."""

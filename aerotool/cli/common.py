@@ -1,0 +1,47 @@
+"""Loading the aircraft with the options every command shares."""
+
+from __future__ import annotations
+
+from typing import Optional
+
+from aerotool.cli import parsing
+from aerotool.core.aircraft import Aircraft
+from aerotool.core.atmosphere import Atmosphere
+from aerotool.core.errors import InputError
+from aerotool.model import units as u
+from aerotool.model.loader import load_aircraft
+
+
+def load(
+    ref: str,
+    sets: Optional[list[str]] = None,
+    x_cm: Optional[str] = None,
+    z_cm: Optional[str] = None,
+    altitude: Optional[str] = None,
+    density: Optional[str] = None,
+) -> tuple[Aircraft, float]:
+    """The aircraft as the command line asks for it, and the flight height (ft).
+
+    ``--altitude`` switches to the ISA atmosphere at that height; ``--density`` to a
+    constant density; neither keeps the file's (default sea-level) constant density.
+    """
+    aircraft = load_aircraft(ref, sets or ())
+    if x_cm is not None or z_cm is not None:
+        aircraft = aircraft.with_cm(
+            None if x_cm is None else parsing.number("--x-cm", x_cm),
+            None if z_cm is None else parsing.number("--z-cm", z_cm),
+        )
+    if altitude is not None and density is not None:
+        raise InputError("--altitude and --density: give one or the other, not both")
+    h_ft = 0.0
+    if altitude is not None:
+        h_ft = parsing.quantity("--altitude", altitude, u.LENGTH, "ft")
+        if not -1000.0 <= h_ft <= 65000.0:
+            raise InputError(f"--altitude: expected a height from -1000 ft to 65000 ft, got {altitude!r}")
+        aircraft = aircraft.with_atmosphere(Atmosphere("isa"))
+    if density is not None:
+        rho = parsing.quantity("--density", density, u.DENSITY, "slug/ft^3")
+        if not rho > 0:
+            raise InputError(f"--density: expected a positive density, got {density!r}")
+        aircraft = aircraft.with_atmosphere(Atmosphere("constant", rho))
+    return aircraft, h_ft

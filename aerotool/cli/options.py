@@ -1,0 +1,87 @@
+"""Options shared by several commands, defined once."""
+
+from __future__ import annotations
+
+from enum import Enum
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+
+class Moment(str, Enum):
+    """How the pitching moment is transferred from R to the mass centre."""
+
+    approx = "approx"
+    exact = "exact"
+
+
+AircraftArg = Annotated[
+    str,
+    typer.Argument(
+        metavar="AIRCRAFT",
+        help="Aircraft YAML file, or the name of a bundled one (see 'aerotool aircraft list').",
+        show_default=False,
+    ),
+]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print exactly one JSON object on stdout.")]
+CsvOpt = Annotated[Optional[Path], typer.Option("--csv", metavar="FILE", help="Write the results as CSV.")]
+PngFileOpt = Annotated[Optional[Path], typer.Option("--png", metavar="FILE", help="Save the plots as a PNG.")]
+SetOpt = Annotated[
+    Optional[list[str]],
+    typer.Option(
+        "--set",
+        metavar="KEY=VALUE",
+        help="Override an aircraft-file value, with units if you like: --set aero.CM_alphadot=-22. Repeatable.",
+    ),
+]
+XcmListOpt = Annotated[
+    Optional[str],
+    typer.Option(
+        "--x-cm",
+        metavar="LIST|START:STOP:STEP",
+        help="Mass-centre position(s), fraction of cbar, + forward of R (default: the file's).",
+    ),
+]
+XcmOpt = Annotated[
+    Optional[str],
+    typer.Option("--x-cm", metavar="X", help="Mass-centre position, fraction of cbar, + forward of R (default: the file's)."),
+]
+ZcmOpt = Annotated[
+    Optional[str], typer.Option("--z-cm", metavar="Z", help="Mass centre below R, fraction of cbar (default: the file's).")
+]
+MomentOpt = Annotated[
+    Moment,
+    typer.Option("--moment", help="Moment transfer to the cm: approx CM_R - CL x (3.20) or exact (3.17)."),
+]
+ElevatorOpt = Annotated[
+    Optional[str],
+    typer.Option("--elevator", metavar="ANGLE", help="Elevator deflection, deg unless a unit is given (0.02rad)."),
+]
+ElevatorZeroOpt = Annotated[
+    str, typer.Option("--elevator", metavar="ANGLE", help="Elevator deflection, deg unless a unit is given (0.02rad).")
+]
+AltitudeOpt = Annotated[
+    Optional[str],
+    typer.Option("--altitude", metavar="H", help="Fly in the ISA atmosphere at this height (ft unless a unit is given)."),
+]
+DensityOpt = Annotated[
+    Optional[str],
+    typer.Option("--density", metavar="RHO", help="Constant air density (slug/ft^3 unless a unit is given)."),
+]
+ThrottleOpt = Annotated[
+    Optional[str],
+    typer.Option("--throttle", metavar="T", help="Throttle: engine power in hp (power model) or 0..1 (thrust model)."),
+]
+SpeedOpt = Annotated[
+    Optional[str], typer.Option("--speed", metavar="V", help="Airspeed, ft/s unless a unit is given (90kt, 50m/s).")
+]
+GammaOpt = Annotated[
+    Optional[str], typer.Option("--gamma", metavar="ANGLE", help="Flight-path angle, deg (+ climb); default 0 = level.")
+]
+AlphaRangeOpt = Annotated[
+    str,
+    typer.Option("--alpha", metavar="START:STOP:STEP|LIST", help="Angles of attack, deg unless a unit is given."),
+]
+GlideOpt = Annotated[bool, typer.Option("--glide", help="Gliding trim: throttle 0, elevator fixed (4.18).")]
+

@@ -1,0 +1,73 @@
+"""Parse command-line values: quantities with units, lists and ranges, KEY=VALUE lists.
+
+Every failure raises :class:`InputError` naming the option and what was expected.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from aerotool.core.errors import InputError
+from aerotool.model import units as u
+
+MAX_RANGE_POINTS = 1_000_000
+
+
+def quantity(option: str, text: str, dimension: u.Dimension, default_unit: str) -> float:
+    """One number with an optional unit, in internal units (``-2``, ``0.02rad``, ``90kt``)."""
+    try:
+        return u.parse_quantity(text, dimension, default_unit)
+    except u.UnitError as exc:
+        raise InputError(f"{option}: {exc}") from None
+
+
+def angle_rad(option: str, text: str) -> float:
+    """An angle: degrees unless a unit is written."""
+    return quantity(option, text, u.ANGLE, "deg")
+
+
+def speed_ft_s(option: str, text: str) -> float:
+    """A speed: ft/s unless a unit is written; must be positive."""
+    value = quantity(option, text, u.SPEED, "ft/s")
+    if not value > 0:
+        raise InputError(f"{option}: expected a positive speed, got {text!r}")
+    return value
+
+
+def number(option: str, text: str) -> float:
+    """A plain finite number."""
+    return quantity(option, text, u.DIMENSIONLESS, "")
+
+
+def values(option: str, text: str, dimension: u.Dimension = u.DIMENSIONLESS, default_unit: str = "") -> NDArray:
+    """A list ``a,b,c`` or an inclusive range ``START:STOP:STEP`` of quantities."""
+    text = text.strip()
+    if ":" in text:
+        parts = text.split(":")
+        if len(parts) != 3:
+            raise InputError(f"{option}: expected START:STOP:STEP such as -5:20:0.5, got {text!r}")
+        start, stop, step = (quantity(option, p, dimension, default_unit) for p in parts)
+        if step == 0 or (stop - start) / step < 0:
+            raise InputError(f"{option}: STEP must be non-zero and go from START towards STOP, got {text!r}")
+        count = int(math.floor((stop - start) / step + 1e-9)) + 1
+        if count > MAX_RANGE_POINTS:
+            raise InputError(f"{option}: {count} points is more than {MAX_RANGE_POINTS}; use a larger STEP")
+        return start + step * np.arange(count)
+    items = [p for p in text.split(",")]
+    if not text or any(not p.strip() for p in items):
+        raise InputError(f"{option}: expected a comma-separated list such as 0.25,0,-0.2588, got {text!r}")
+    return np.array([quantity(option, p, dimension, default_unit) for p in items])
+
+
+def assignments(option: str, text: str) -> dict[str, str]:
+    """``key=value,key=value`` into a dict (keys lower-cased are kept as written)."""
+    out: dict[str, str] = {}
+    for item in text.split(","):
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip() or not value.strip():
+            raise InputError(f"{option}: expected KEY=VALUE[,KEY=VALUE...] such as alpha=2, got {text!r}")
+        out[key.strip()] = value.strip()
+    return out

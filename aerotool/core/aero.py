@@ -1,0 +1,134 @@
+"""Static aerodynamic coefficients and the points they define (notes 3.3-3.8, 4.2).
+
+Every function broadcasts over numpy arrays of alpha, elevator and positions, so curves
+over alpha and over several mass-centre positions are single array expressions. Angles
+are in radians; positions are fractions of cbar measured from the reference point R,
+x positive forward along the zero-alpha line, z positive down. All functions are
+complex-step safe (no abs, no max).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from aerotool.core.aircraft import Aero
+
+
+def lift_coefficient(aero: Aero, alpha_rad: ArrayLike, elevator_rad: ArrayLike = 0.0) -> NDArray:
+    """Static lift coefficient CL = CL0 + CL_alpha alpha + CL_el el (3.13, 3.31)."""
+    return np.asarray(
+        aero.CL0 + aero.CL_alpha * np.asarray(alpha_rad) + aero.CL_elevator * np.asarray(elevator_rad)
+    )
+
+
+def drag_coefficient(aero: Aero, CL: ArrayLike) -> NDArray:
+    """Drag polar CD = CD_min + k (CL - CL_at_CD_min)^2 (3.14, 4.9)."""
+    return np.asarray(aero.CD_min + aero.k * (np.asarray(CL) - aero.CL_at_CD_min) ** 2)
+
+
+def body_force_coefficients(
+    alpha_rad: ArrayLike, CL: ArrayLike, CD: ArrayLike
+) -> tuple[NDArray, NDArray]:
+    """Body-axis force coefficients (3.12).
+
+    Returns
+    -------
+    CX, CZ : ndarray
+        CX = CL sin(alpha) - CD cos(alpha), CZ = -CL cos(alpha) - CD sin(alpha).
+    """
+    a = np.asarray(alpha_rad)
+    CL = np.asarray(CL)
+    CD = np.asarray(CD)
+    return CL * np.sin(a) - CD * np.cos(a), -CL * np.cos(a) - CD * np.sin(a)
+
+
+def moment_coefficient_R(aero: Aero, alpha_rad: ArrayLike, elevator_rad: ArrayLike = 0.0) -> NDArray:
+    """Static pitching-moment coefficient about R: CM0 + CM_alpha alpha + CM_el el (3.30)."""
+    return np.asarray(
+        aero.CM0 + aero.CM_alpha * np.asarray(alpha_rad) + aero.CM_elevator * np.asarray(elevator_rad)
+    )
+
+
+def transfer_moment(
+    CM_R: ArrayLike,
+    alpha_rad: ArrayLike,
+    CL: ArrayLike,
+    CD: ArrayLike,
+    x: ArrayLike,
+    z: ArrayLike = 0.0,
+    exact: bool = False,
+) -> NDArray:
+    """Pitching-moment coefficient about the point (x, z) from the one about R.
+
+    Parameters
+    ----------
+    CM_R : array_like
+        Moment coefficient about R.
+    alpha_rad, CL, CD : array_like
+        Angle of attack (rad) and the force coefficients acting.
+    x, z : array_like
+        Position of the point relative to R, fractions of cbar (x forward, z down).
+    exact : bool
+        ``False``: the approximation CM = CM_R - CL x (3.20, 4.6).
+        ``True``: CM = CM_R + CZ x - CX z (3.17, 3.18).
+    """
+    x = np.asarray(x)
+    if not exact:
+        return np.asarray(np.asarray(CM_R) - np.asarray(CL) * x)
+    CX, CZ = body_force_coefficients(alpha_rad, CL, CD)
+    return np.asarray(np.asarray(CM_R) + CZ * x - CX * np.asarray(z))
+
+
+def moment_coefficient(
+    aero: Aero,
+    alpha_rad: ArrayLike,
+    elevator_rad: ArrayLike = 0.0,
+    x: ArrayLike = 0.0,
+    z: ArrayLike = 0.0,
+    exact: bool = False,
+) -> NDArray:
+    """Static pitching-moment coefficient about the point (x, z) (3.17 or 3.20)."""
+    CL = lift_coefficient(aero, alpha_rad, elevator_rad)
+    CD = drag_coefficient(aero, CL)
+    CM_R = moment_coefficient_R(aero, alpha_rad, elevator_rad)
+    return transfer_moment(CM_R, alpha_rad, CL, CD, x, z, exact)
+
+
+def center_of_pressure(aero: Aero, alpha_rad: ArrayLike, elevator_rad: ArrayLike = 0.0) -> NDArray:
+    """Centre of pressure on the zero-alpha line, x_cp = CM_R / CL (3.22), fraction of cbar.
+
+    Infinite or NaN where CL = 0: there the lift vanishes and no cp exists.
+    """
+    CL = lift_coefficient(aero, alpha_rad, elevator_rad)
+    CM_R = moment_coefficient_R(aero, alpha_rad, elevator_rad)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.asarray(CM_R / CL)
+
+
+def moment_slope_at(aero: Aero, x: ArrayLike) -> NDArray:
+    """CM_alpha about a point x on the zero-alpha line: CM_alpha_R - CL_alpha x (3.24)."""
+    return np.asarray(aero.CM_alpha - aero.CL_alpha * np.asarray(x))
+
+
+def moment_slope_at_cp(aero: Aero, alpha_rad: ArrayLike, elevator_rad: ArrayLike = 0.0) -> NDArray:
+    """CM_alpha about the (moving) centre of pressure, (3.24) with x = x_cp(alpha)."""
+    return moment_slope_at(aero, center_of_pressure(aero, alpha_rad, elevator_rad))
+
+
+def neutral_point(aero: Aero) -> float:
+    """Neutral point (aerodynamic centre) x_np = CM_alpha / CL_alpha (3.25), fraction of cbar."""
+    return aero.CM_alpha / aero.CL_alpha
+
+
+def moment_at_neutral_point(aero: Aero, elevator_rad: float = 0.0) -> float:
+    """CM about the neutral point, independent of alpha: CM0 + CM_el el - CL(0, el) x_np."""
+    x_np = neutral_point(aero)
+    return float(
+        aero.CM0 + aero.CM_elevator * elevator_rad - (aero.CL0 + aero.CL_elevator * elevator_rad) * x_np
+    )
+
+
+def static_margin(aero: Aero, x_cm: ArrayLike) -> NDArray:
+    """Static margin x_cm - x_np (3.28), fraction of cbar; positive means statically stable."""
+    return np.asarray(np.asarray(x_cm) - neutral_point(aero))

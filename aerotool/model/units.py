@@ -1,0 +1,183 @@
+"""Units: parse ``"174 ft^2"``, ``"0.085 /deg"``, ``"90kt"`` into internal units.
+
+Internal units are ft, slug, lb (force), s and rad. A dimension is a vector of exponents
+over (length, mass, time, angle); every unit is a factor to internal units and a
+dimension. Compound units are written with ``*``, ``/`` and ``^`` (``slug*ft^2``,
+``lb*s/ft``, ``kg/m^3``), and ``/deg``, ``1/deg`` and ``per deg`` are inverse units.
+
+A small table is used rather than a units library (pint) because the whole command must
+start in a few tens of milliseconds and only a handful of units occur in this field.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+Dimension = tuple[int, int, int, int]  # length, mass, time, angle
+
+DIMENSIONLESS: Dimension = (0, 0, 0, 0)
+LENGTH: Dimension = (1, 0, 0, 0)
+AREA: Dimension = (2, 0, 0, 0)
+MASS: Dimension = (0, 1, 0, 0)
+FORCE: Dimension = (1, 1, -2, 0)
+INERTIA: Dimension = (2, 1, 0, 0)
+ANGLE: Dimension = (0, 0, 0, 1)
+PER_ANGLE: Dimension = (0, 0, 0, -1)
+SPEED: Dimension = (1, 0, -1, 0)
+ACCELERATION: Dimension = (1, 0, -2, 0)
+DENSITY: Dimension = (-3, 1, 0, 0)
+POWER: Dimension = (2, 1, -3, 0)
+FORCE_PER_SPEED: Dimension = (0, 1, -1, 0)
+TIME: Dimension = (0, 0, 1, 0)
+ANGULAR_RATE: Dimension = (0, 0, -1, 1)
+
+DIMENSION_NAMES: dict[Dimension, str] = {
+    DIMENSIONLESS: "a plain number",
+    LENGTH: "a length (ft, in, m)",
+    AREA: "an area (ft^2, m^2)",
+    MASS: "a mass (slug, kg)",
+    FORCE: "a force (lb, lbf, N)",
+    INERTIA: "a moment of inertia (slug*ft^2, kg*m^2)",
+    ANGLE: "an angle (deg, rad)",
+    PER_ANGLE: "a per-angle derivative (/rad, /deg)",
+    SPEED: "a speed (ft/s, m/s, kt)",
+    ACCELERATION: "an acceleration (ft/s^2, m/s^2)",
+    DENSITY: "a density (slug/ft^3, kg/m^3)",
+    POWER: "a power (hp, W, kW)",
+    FORCE_PER_SPEED: "a force per speed (lb*s/ft, N*s/m)",
+    TIME: "a time (s, min)",
+    ANGULAR_RATE: "an angular rate (deg/s, rad/s)",
+}
+
+_FT_PER_M = 1.0 / 0.3048
+_LB_PER_N = 0.2248089430997105
+_SLUG_PER_KG = 0.06852176585679176
+
+# name -> (factor to internal units, dimension)
+_BASE: dict[str, tuple[float, Dimension]] = {
+    "ft": (1.0, LENGTH),
+    "in": (1.0 / 12.0, LENGTH),
+    "m": (_FT_PER_M, LENGTH),
+    "km": (1000.0 * _FT_PER_M, LENGTH),
+    "nmi": (1852.0 * _FT_PER_M, LENGTH),
+    "slug": (1.0, MASS),
+    "kg": (_SLUG_PER_KG, MASS),
+    "lb": (1.0, FORCE),
+    "lbf": (1.0, FORCE),
+    "N": (_LB_PER_N, FORCE),
+    "kN": (1000.0 * _LB_PER_N, FORCE),
+    "s": (1.0, TIME),
+    "sec": (1.0, TIME),
+    "min": (60.0, TIME),
+    "h": (3600.0, TIME),
+    "rad": (1.0, ANGLE),
+    "deg": (math.pi / 180.0, ANGLE),
+    "kt": (1852.0 * _FT_PER_M / 3600.0, SPEED),
+    "kts": (1852.0 * _FT_PER_M / 3600.0, SPEED),
+    "knot": (1852.0 * _FT_PER_M / 3600.0, SPEED),
+    "knots": (1852.0 * _FT_PER_M / 3600.0, SPEED),
+    "fps": (1.0, SPEED),
+    "hp": (550.0, POWER),
+    "W": (_LB_PER_N * _FT_PER_M, POWER),
+    "kW": (1000.0 * _LB_PER_N * _FT_PER_M, POWER),
+}
+
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_VALUE_RE = re.compile(rf"^\s*({_NUMBER})\s*(.*?)\s*$")
+_TERM_RE = re.compile(r"^([A-Za-z]+)(?:\^([-+]?\d+))?$")
+
+
+class UnitError(ValueError):
+    """A unit or quantity text that cannot be understood (message says what was expected)."""
+
+
+@dataclass(frozen=True)
+class Unit:
+    """A parsed unit: multiply a number by `factor` to get internal units."""
+
+    factor: float
+    dimension: Dimension
+
+
+def parse_unit(text: str) -> Unit:
+    """Parse a unit expression such as ``slug*ft^2``, ``/deg``, ``per deg`` or ``lb*s/ft``."""
+    s = text.strip().replace("·", "*").replace("**", "^").replace("²", "^2").replace("³", "^3")
+    if s.startswith("per "):
+        s = "1/" + s[4:].strip()
+    if s.startswith("/"):
+        s = "1" + s
+    if not s:
+        return Unit(1.0, DIMENSIONLESS)
+    factor = 1.0
+    dims = [0, 0, 0, 0]
+    sign = 1
+    for token in re.split(r"\s*([*/])\s*", s):
+        if token == "*":
+            sign = 1
+            continue
+        if token == "/":
+            sign = -1
+            continue
+        if token == "1":
+            continue
+        m = _TERM_RE.match(token)
+        if m is None or m.group(1) not in _BASE:
+            known = ", ".join(sorted(_BASE))
+            raise UnitError(f"unknown unit {token!r} in {text.strip()!r} (known: {known})")
+        base_factor, base_dim = _BASE[m.group(1)]
+        power = sign * int(m.group(2) or 1)
+        factor *= base_factor**power
+        for i in range(4):
+            dims[i] += base_dim[i] * power
+    return Unit(factor, (dims[0], dims[1], dims[2], dims[3]))
+
+
+def parse_quantity(text: str | float | int, dimension: Dimension, default_unit: str = "") -> float:
+    """Parse a number with an optional unit into internal units.
+
+    Parameters
+    ----------
+    text : str or number
+        ``"174 ft^2"``, ``"0.085 /deg"``, ``"90kt"``, ``"-2"``, or a bare number.
+    dimension : Dimension
+        What the quantity must be (e.g. :data:`AREA`).
+    default_unit : str
+        The unit of a bare number (``""`` for internal units).
+
+    Raises
+    ------
+    UnitError
+        Not a number, not finite, an unknown unit, or a unit of another dimension.
+    """
+    if isinstance(text, bool):
+        raise UnitError(f"expected {DIMENSION_NAMES.get(dimension, 'a number')}, got {text!r}")
+    if isinstance(text, (int, float)):
+        number, unit_text = float(text), ""
+    else:
+        m = _VALUE_RE.match(str(text))
+        if m is None:
+            raise UnitError(
+                f"expected {DIMENSION_NAMES.get(dimension, 'a number')} such as "
+                f"'1.5{' ' + default_unit if default_unit else ''}', got {text!r}"
+            )
+        number, unit_text = float(m.group(1)), m.group(2)
+    if not math.isfinite(number):
+        raise UnitError(f"expected a finite number, got {text!r}")
+    if not unit_text and not default_unit:
+        return number  # a bare number in internal units (rad, /rad, ft, ...)
+    unit = parse_unit(unit_text if unit_text else default_unit)
+    if unit.dimension != dimension:
+        raise UnitError(
+            f"{unit_text or default_unit!r} is not {DIMENSION_NAMES.get(dimension, 'the right kind of unit')}"
+        )
+    value = number * unit.factor
+    if not math.isfinite(value):
+        raise UnitError(f"expected a finite number, got {text!r}")
+    return value
+
+
+def format_unit_factor(unit: str) -> float:
+    """Factor from internal units to `unit` (for output in a chosen unit)."""
+    return 1.0 / parse_unit(unit).factor

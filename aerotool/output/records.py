@@ -1,0 +1,67 @@
+"""Result -> plain records (dicts and columns) with unit-carrying key names.
+
+These are the machine-readable contract (README, "Output contract"): JSON objects and
+CSV headers are built here and nowhere else.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from aerotool.core.results import CoefficientTable, NeutralPoint
+
+DEG = 180.0 / math.pi
+
+
+def _scalar_or_list(values: np.ndarray) -> Any:
+    return float(values[0]) if values.size == 1 else values.tolist()
+
+
+def neutral_point_record(r: NeutralPoint) -> dict[str, Any]:
+    """``neutral-point --json``: aircraft, x_np, CM_np, x_cm, static_margin (+ details)."""
+    return {
+        "aircraft": r.aircraft,
+        "x_np": r.x_np,
+        "CM_np": r.CM_np,
+        "elevator_deg": r.elevator_rad * DEG,
+        "x_cm": _scalar_or_list(r.x_cm),
+        "static_margin": _scalar_or_list(r.static_margin),
+        "CM_alpha_cm_per_rad": _scalar_or_list(r.CM_alpha_cm),
+        "verdict": r.verdict[0] if len(r.verdict) == 1 else list(r.verdict),
+    }
+
+
+def x_label(x: float) -> str:
+    """Compact label of a position for column names: 0.25, 0, -0.2588."""
+    return f"{x:.6g}"
+
+
+def coefficient_columns(t: CoefficientTable) -> tuple[list[str], list[np.ndarray]]:
+    """Header and columns of ``coeffs --csv``: one row per alpha.
+
+    Columns: alpha_deg, CL, CD, L_over_D, CX, CZ, CM_R, x_cp, CMalpha_cp, then for each
+    requested point ``CM_exact@x=X`` and ``CM_approx@x=X`` (``@x=X,z=Z`` when z != 0).
+    """
+    header = ["alpha_deg", "CL", "CD", "L_over_D", "CX", "CZ", "CM_R", "x_cp", "CMalpha_cp"]
+    columns = [t.alpha_rad * DEG, t.CL, t.CD, t.L_over_D, t.CX, t.CZ, t.CM_R, t.x_cp, t.CMalpha_cp]
+    for i, (x, z) in enumerate(zip(t.x, t.z)):
+        where = f"x={x_label(x)}" + (f",z={x_label(z)}" if z != 0 else "")
+        header += [f"CM_exact@{where}", f"CM_approx@{where}"]
+        columns += [t.CM_exact[i], t.CM_approx[i]]
+    return header, columns
+
+
+def coefficient_record(t: CoefficientTable) -> dict[str, Any]:
+    """``coeffs --json``: aircraft, elevator_deg, x_np-free curve columns and rows."""
+    header, columns = coefficient_columns(t)
+    return {
+        "aircraft": t.aircraft,
+        "elevator_deg": t.elevator_rad * DEG,
+        "x": t.x.tolist(),
+        "z": t.z.tolist(),
+        "x_cp_clip": t.x_cp_clip,
+        "rows": [dict(zip(header, row)) for row in zip(*(c.tolist() for c in columns))],
+    }

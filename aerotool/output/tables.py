@@ -1,0 +1,107 @@
+"""Rich tables for the terminal (rich is imported only here, only when drawing)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from aerotool.core.results import CoefficientTable, NeutralPoint
+from aerotool.output.console import stdout_console
+
+DEG = 180.0 / math.pi
+
+
+def fmt(value: float, digits: int = 4) -> str:
+    """A number for a table: fixed significant digits, '—' for NaN."""
+    if value is None or not math.isfinite(value):
+        return "—"
+    if value == 0:
+        return "0"
+    if abs(value) >= 1e5 or abs(value) < 1e-3:
+        return f"{value:.{digits - 1}e}"
+    return f"{value:.{digits}g}" if abs(value) >= 1 else f"{value:.{digits}f}"
+
+
+def table(title: str, headers: Sequence[str], rows: Sequence[Sequence[str]], caption: str | None = None) -> Any:
+    """A rich Table with right-aligned numeric columns."""
+    from rich.table import Table
+
+    t = Table(title=title, caption=caption, title_justify="left", caption_justify="left")
+    for i, h in enumerate(headers):
+        t.add_column(h, justify="left" if h in ("quantity", "verdict", "name", "aircraft", "description", "unit",
+                                                 "coefficient", "mode", "note") else "right")
+    for row in rows:
+        t.add_row(*row)
+    return t
+
+
+def print_tables(*tables: Any) -> None:
+    """Print tables on stdout."""
+    console = stdout_console()
+    for t in tables:
+        console.print(t)
+
+
+def neutral_point_table(r: NeutralPoint) -> None:
+    """Neutral point, CM_np and a static-margin row per x_cm with a plain verdict."""
+    head = table(
+        f"{r.aircraft}: neutral point",
+        ["quantity", "value"],
+        [
+            ["x_np  [cbar, + fwd of R]", fmt(r.x_np, 5)],
+            [f"CM_np  (elevator {fmt(r.elevator_rad * DEG)} deg)", fmt(r.CM_np)],
+        ],
+    )
+    words = {
+        "stable": "stable: cg ahead of np, restoring moment",
+        "neutral": "neutral: cg at np, no pitch stiffness",
+        "unstable": "unstable: cg behind np, destabilizing moment",
+    }
+    margins = table(
+        "static margin = x_cm - x_np",
+        ["x_cm [cbar]", "static margin [cbar]", "CM_alpha at cm [1/rad]", "verdict"],
+        [
+            [fmt(x), fmt(m), fmt(c), words[v]]
+            for x, m, c, v in zip(r.x_cm, r.static_margin, r.CM_alpha_cm, r.verdict)
+        ],
+    )
+    print_tables(head, margins)
+
+
+def _subset(n: int, most: int) -> np.ndarray:
+    if n <= most:
+        return np.arange(n)
+    return np.unique(np.linspace(0, n - 1, most).round().astype(int))
+
+
+def coefficient_tables(t: CoefficientTable, most_rows: int = 15) -> None:
+    """A readable subset of alphas: the curves, then CM about each point."""
+    idx = _subset(t.alpha_rad.size, most_rows)
+    shown = f"{idx.size} of {t.alpha_rad.size} alphas shown; --csv or --json for all"
+    curves = table(
+        f"{t.aircraft}: static coefficients (elevator {fmt(t.elevator_rad * DEG)} deg)",
+        ["alpha [deg]", "CL", "CD", "L/D", "CX", "CZ", "CM_R", "x_cp [cbar]", "CMalpha_cp [1/rad]"],
+        [
+            [fmt(t.alpha_rad[i] * DEG), fmt(t.CL[i]), fmt(t.CD[i]), fmt(t.L_over_D[i]), fmt(t.CX[i]),
+             fmt(t.CZ[i]), fmt(t.CM_R[i]), fmt(t.x_cp[i]), fmt(t.CMalpha_cp[i])]
+            for i in idx
+        ],
+        caption=shown,
+    )
+    headers = ["alpha [deg]"]
+    for x, z in zip(t.x, t.z):
+        where = f"x={fmt(x)}" + (f",z={fmt(z)}" if z != 0 else "")
+        headers += [f"CM exact {where}", f"CM approx {where}"]
+    moments = table(
+        "pitching moment about x (fraction of cbar, + fwd of R): exact (3.17) and approximate (3.20)",
+        headers,
+        [
+            [fmt(t.alpha_rad[i] * DEG)]
+            + [v for j in range(t.x.size) for v in (fmt(t.CM_exact[j, i]), fmt(t.CM_approx[j, i]))]
+            for i in idx
+        ],
+    )
+    print_tables(curves, moments)
