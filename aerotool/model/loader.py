@@ -38,18 +38,32 @@ def _fail(raw_or_source: Raw | str, message: str, key: str | None = None) -> Air
     return AircraftFileError(raw_or_source, message, None, key)
 
 
-def _from_node(node: yaml.Node, source: str) -> Raw:
+def _from_node(node: yaml.Node, source: str, path: str = "") -> Raw:
+    """Turn a composed YAML node into a :class:`Raw` tree, keeping line numbers.
+
+    A section or list is given the line of its key (``aero:``), which is where a reader
+    looks for it; a scalar keeps the line of its value.
+    """
     line = node.start_mark.line + 1
     if isinstance(node, yaml.MappingNode):
         out: dict[str, Raw] = {}
         for key_node, value_node in node.value:
+            key_line = key_node.start_mark.line + 1
+            if not isinstance(key_node, yaml.ScalarNode):
+                raise AircraftFileError(source, "expected a key name (text) here, got a list or mapping", key_line,
+                                        path or None)
             key = str(key_node.value)
+            dotted = f"{path}.{key}" if path else key
             if key in out:
-                raise AircraftFileError(source, "duplicate key", key_node.start_mark.line + 1, key)
-            out[key] = _from_node(value_node, source)
+                raise AircraftFileError(source, f"duplicate key (first given on line {out[key].line})", key_line,
+                                        dotted)
+            child = _from_node(value_node, source, dotted)
+            if not isinstance(child.value, str):
+                child.line = key_line
+            out[key] = child
         return Raw(out, line, source)
     if isinstance(node, yaml.SequenceNode):
-        return Raw([_from_node(n, source) for n in node.value], line, source)
+        return Raw([_from_node(n, source, path) for n in node.value], line, source)
     return Raw(str(node.value), line, source)
 
 
@@ -70,7 +84,9 @@ def parse_tree(text: str, source: str) -> Raw:
         raise AircraftFileError(
             source, "expected a mapping of keys (name:, mass:, ...) at the top level", node.start_mark.line + 1
         )
-    return _from_node(node, source)
+    tree = _from_node(node, source)
+    tree.line = None  # the file as a whole: no line to point at (a missing top-level key)
+    return tree
 
 
 def apply_override(tree: Raw, assignment: str) -> None:
@@ -106,6 +122,22 @@ def _check_known(raw: Raw, schema: dict, key: str, path: str) -> None:
         raise _fail(raw, f"unknown key{hint}", path)
 
 
+def _expected(field: Field | RangeField) -> str:
+    """What a key takes, for messages: ``an area (ft^2, m^2), bare numbers in ft^2``."""
+    if field.dimension is None:
+        return "text"
+    what = u.DIMENSION_NAMES[field.dimension]
+    if field.dimension == u.DIMENSIONLESS:
+        return what
+    return f"{what}, bare numbers in {field.unit or u.INTERNAL_UNIT_NAMES.get(field.dimension, 'internal units')}"
+
+
+def _propulsion_field(key: str) -> Field:
+    field = SCHEMA["propulsion"][key]  # type: ignore[index]
+    assert isinstance(field, Field)
+    return field
+
+
 def _quantity(raw: Raw, field: Field | RangeField, path: str, dimension: u.Dimension | None = None,
               unit: str | None = None) -> float:
     if not isinstance(raw.value, str):
@@ -136,7 +168,7 @@ def _section(tree: dict[str, Raw], name: str, parent: Raw) -> dict[str, Raw]:
         _check_known(raw.value[key], schema, key, f"{name}.{key}")
     for key, field in schema.items():
         if isinstance(field, Field) and field.required and key not in raw.value:
-            raise _fail(raw, "missing required key", f"{name}.{key}")
+            raise _fail(raw, f"missing required key; expected {_expected(field)}", f"{name}.{key}")
     return raw.value
 
 
@@ -192,7 +224,8 @@ def build_aircraft(tree: Raw) -> Aircraft:
                             f"(it needs {', '.join(PROPULSION_MODEL_KEYS[model])})", f"propulsion.{key}")
     for key in PROPULSION_MODEL_KEYS[model]:
         if key not in prop_section:
-            raise _fail(top.get("propulsion", tree), f"missing: the {model!r} model needs it", f"propulsion.{key}")
+            raise _fail(top.get("propulsion", tree), f"missing required key: the {model!r} thrust model needs it "
+                        f"({_expected(_propulsion_field(key))})", f"propulsion.{key}")
     prop = _values(prop_section, "propulsion")
 
     limits_raw = _section(top, "limits", tree)

@@ -51,6 +51,24 @@ DIMENSION_NAMES: dict[Dimension, str] = {
     ANGULAR_RATE: "an angular rate (deg/s, rad/s)",
 }
 
+INTERNAL_UNIT_NAMES: dict[Dimension, str] = {
+    LENGTH: "ft",
+    AREA: "ft^2",
+    MASS: "slug",
+    FORCE: "lb",
+    INERTIA: "slug*ft^2",
+    ANGLE: "rad",
+    PER_ANGLE: "1/rad",
+    SPEED: "ft/s",
+    ACCELERATION: "ft/s^2",
+    DENSITY: "slug/ft^3",
+    POWER: "ft*lb/s",
+    FORCE_PER_SPEED: "lb*s/ft",
+    TIME: "s",
+    ANGULAR_RATE: "rad/s",
+}
+"""The internal unit of each dimension: what a bare number means where no unit is documented."""
+
 _FT_PER_M = 1.0 / 0.3048
 _LB_PER_N = 0.2248089430997105
 _SLUG_PER_KG = 0.06852176585679176
@@ -87,10 +105,20 @@ _BASE: dict[str, tuple[float, Dimension]] = {
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _VALUE_RE = re.compile(rf"^\s*({_NUMBER})\s*(.*?)\s*$")
 _TERM_RE = re.compile(r"^([A-Za-z]+)(?:\^([-+]?\d+))?$")
+# YAML's and Python's spellings of infinity and not-a-number, with or without a unit after.
+_NON_FINITE_RE = re.compile(r"^[-+]?\.?(?:inf(?:inity)?|nan)(?:\s|$)", re.IGNORECASE)
 
 
 class UnitError(ValueError):
     """A unit or quantity text that cannot be understood (message says what was expected)."""
+
+
+class UnknownUnitError(UnitError):
+    """A unit name that is not in the table; `token` is the offending name."""
+
+    def __init__(self, message: str, token: str) -> None:
+        super().__init__(message)
+        self.token = token
 
 
 @dataclass(frozen=True)
@@ -125,7 +153,8 @@ def parse_unit(text: str) -> Unit:
         m = _TERM_RE.match(token)
         if m is None or m.group(1) not in _BASE:
             known = ", ".join(sorted(_BASE))
-            raise UnitError(f"unknown unit {token!r} in {text.strip()!r} (known: {known})")
+            where = "" if token == text.strip() else f" in {text.strip()!r}"
+            raise UnknownUnitError(f"unknown unit {token!r}{where} (known: {known})", token)
         base_factor, base_dim = _BASE[m.group(1)]
         power = sign * int(m.group(2) or 1)
         factor *= base_factor**power
@@ -156,7 +185,12 @@ def parse_quantity(text: str | float | int, dimension: Dimension, default_unit: 
     if isinstance(text, (int, float)):
         number, unit_text = float(text), ""
     else:
-        m = _VALUE_RE.match(str(text))
+        stripped = str(text).strip()
+        if not stripped:
+            raise UnitError(f"no value given; expected {DIMENSION_NAMES.get(dimension, 'a number')}")
+        if _NON_FINITE_RE.match(stripped):
+            raise UnitError(f"expected a finite number, got {text!r}")
+        m = _VALUE_RE.match(stripped)
         if m is None:
             raise UnitError(
                 f"expected {DIMENSION_NAMES.get(dimension, 'a number')} such as "
@@ -167,7 +201,11 @@ def parse_quantity(text: str | float | int, dimension: Dimension, default_unit: 
         raise UnitError(f"expected a finite number, got {text!r}")
     if not unit_text and not default_unit:
         return number  # a bare number in internal units (rad, /rad, ft, ...)
-    unit = parse_unit(unit_text if unit_text else default_unit)
+    try:
+        unit = parse_unit(unit_text if unit_text else default_unit)
+    except UnknownUnitError as exc:
+        expected = DIMENSION_NAMES.get(dimension, "a known unit")
+        raise UnitError(f"unknown unit {exc.token!r} in {text!r}; expected {expected}") from None
     if unit.dimension != dimension:
         raise UnitError(
             f"{unit_text or default_unit!r} is not {DIMENSION_NAMES.get(dimension, 'the right kind of unit')}"

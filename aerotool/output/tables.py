@@ -26,15 +26,17 @@ def fmt(value: float, digits: int = 4) -> str:
 
 
 def table(title: str, headers: Sequence[str], rows: Sequence[Sequence[str]], caption: str | None = None) -> Any:
-    """A rich Table with right-aligned numeric columns."""
+    """A rich Table with right-aligned numeric columns; text is literal (no rich markup)."""
     from rich.table import Table
+    from rich.text import Text
 
-    t = Table(title=title, caption=caption, title_justify="left", caption_justify="left")
-    for i, h in enumerate(headers):
-        t.add_column(h, justify="left" if h in ("quantity", "verdict", "name", "aircraft", "description", "unit",
+    t = Table(title=Text(title), caption=Text(caption) if caption else None, title_justify="left",
+              caption_justify="left")
+    for h in headers:
+        t.add_column(Text(h), justify="left" if h in ("quantity", "verdict", "name", "aircraft", "description", "unit",
                                                  "coefficient", "mode", "note") else "right")
     for row in rows:
-        t.add_row(*row)
+        t.add_row(*(Text(c) for c in row))
     return t
 
 

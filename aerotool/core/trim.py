@@ -1,0 +1,526 @@
+"""Equilibrium (trim) of the longitudinal equations, batched over conditions (4.17).
+
+A trim fixes two of (V, gamma, elevator, throttle) and solves the three equations (4.17)
+for alpha and the other two. The solver is a damped Newton iteration run on all
+conditions and on a fan of starting angles of attack at once (numpy arrays of shape
+(conditions, starts, 3)); the Jacobian is exact, by complex step. Every converged,
+distinct root in the physical domain is kept, so the two level-flight solutions at a
+given power (fast and slow) are both found; the one a pilot would fly is reported first.
+
+scipy's root finders solve one system at a time; a cg sweep of 10 000 points is one
+batched solve here, which is why this small Newton loop is written out.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from aerotool.core import aero as ae
+from aerotool.core.aircraft import Aircraft
+from aerotool.core.dynamics import trim_residuals
+from aerotool.core.trim_spec import TrimSpec
+
+DEG = math.pi / 180.0
+
+ALPHA_DOMAIN_RAD = (-20.0 * DEG, 40.0 * DEG)
+"""Angles of attack searched for trims (rad). Outside the file's limits they are warned about."""
+ELEVATOR_DOMAIN_RAD = (-60.0 * DEG, 60.0 * DEG)
+SPEED_DOMAIN_FT_S = (1.0, 3000.0)
+ALPHA_GRID_RAD = np.arange(-20.0, 40.0 + 1e-9, 0.5) * DEG
+"""The alpha grid on which trims are bracketed before Newton's method refines them."""
+
+RESIDUAL_TOL = 1e-9
+"""Convergence: |force residual| < RESIDUAL_TOL * max(W, 1 lb) and |moment| likewise * cbar;
+then a few more Newton steps take the residual down to rounding (~1e-10 lb)."""
+MAX_ITER = 60
+POLISH_STEPS = 3
+
+
+@dataclass(frozen=True)
+class TrimPoint:
+    """One equilibrium (internal units).
+
+    Attributes
+    ----------
+    V_ft_s, alpha_rad, gamma_rad, theta_rad, elevator_rad, throttle, thrust_lb : float
+    CL, CD, L_over_D : float
+    residual : tuple of float
+        The equations (4.17) at the solution: along-path force (lb), normal force (lb),
+        moment about the cm (lb*ft).
+    """
+
+    V_ft_s: float
+    alpha_rad: float
+    gamma_rad: float
+    theta_rad: float
+    elevator_rad: float
+    throttle: float
+    thrust_lb: float
+    CL: float
+    CD: float
+    L_over_D: float
+    residual: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class TrimResult:
+    """A trim: the preferred solution, the others, and what to be careful about.
+
+    Attributes
+    ----------
+    aircraft : str
+    kind : str
+        ``level flight``, ``glide``, ``climb``, ``descent`` or ``steady flight``.
+    spec : TrimSpec
+    solution : TrimPoint
+    other_solutions : tuple of TrimPoint
+    x_cm, static_margin : float
+        Mass centre and x_cm - x_np (fractions of cbar).
+    h_ft, rho_slug_ft3 : float
+    throttle_unit : str
+    warnings : tuple of str
+    """
+
+    aircraft: str
+    kind: str
+    spec: TrimSpec
+    solution: TrimPoint
+    other_solutions: tuple[TrimPoint, ...]
+    x_cm: float
+    static_margin: float
+    h_ft: float
+    rho_slug_ft3: float
+    throttle_unit: str
+    warnings: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class BatchTrim:
+    """Trims of many conditions solved together (rows; NaN where no trim).
+
+    Attributes
+    ----------
+    x_cm : ndarray, shape (n,)
+    V_ft_s, alpha_rad, gamma_rad, elevator_rad, throttle : ndarray, shape (n,)
+        The preferred solution at each condition.
+    residual : ndarray, shape (n, 3)
+    n_solutions : ndarray of int, shape (n,)
+        Distinct equilibria found in the domain (0: none).
+    best_residual : ndarray, shape (n, 3)
+        Where no trim converged: the smallest residuals reached (lb, lb, lb*ft).
+    best_point : ndarray, shape (n, 3)
+        Where no trim converged: alpha and the two unknowns at that closest point.
+    others : list of ndarray
+        Per condition, the other solutions' unknown vectors (k, 3): alpha, u1, u2.
+    """
+
+    x_cm: NDArray
+    V_ft_s: NDArray
+    alpha_rad: NDArray
+    gamma_rad: NDArray
+    elevator_rad: NDArray
+    throttle: NDArray
+    residual: NDArray
+    n_solutions: NDArray
+    best_residual: NDArray
+    best_point: NDArray
+    others: list[NDArray]
+
+
+def _full_vars(spec: TrimSpec, u: NDArray, fixed: dict[str, NDArray]) -> dict[str, NDArray]:
+    u1, u2 = spec.unknowns
+    values = dict(fixed)
+    values["alpha"] = u[..., 0]
+    values[u1] = u[..., 1]
+    values[u2] = u[..., 2]
+    return values
+
+
+def _residual(ac: Aircraft, spec: TrimSpec, u: NDArray, fixed: dict[str, NDArray], rho: float,
+              x_cm: NDArray) -> NDArray:
+    v = _full_vars(spec, u, fixed)
+    r = trim_residuals(ac, v["V"], v["alpha"], v["gamma"], v["elevator"], v["throttle"], rho,
+                       spec.exact_moment, x_cm=x_cm)
+    return np.stack(r, axis=-1)
+
+
+def _guess(ac: Aircraft, spec: TrimSpec, alpha: NDArray, fixed: dict[str, NDArray], rho: float,
+           x_cm: NDArray, branch: float = 1.0) -> tuple[NDArray, NDArray]:
+    """Unknowns that satisfy two of the three equations approximately at each alpha.
+
+    Uses the simplified relations of 4.3.3: CM(alpha, el) = 0 with the approximate
+    transfer for the elevator, L = W cos(gamma) for the speed, T = D + W sin(gamma) for
+    the throttle (or for gamma when the throttle is fixed). The equation left over is
+    returned as the reduced residual: its sign changes along alpha bracket the trims.
+    `branch` (+1 or -1) picks climb or descent where gamma comes from cos(gamma).
+
+    Returns
+    -------
+    u : ndarray, shape (..., 3)
+        alpha and the two unknowns.
+    reduced : ndarray
+        The left-over equation, scaled by W (or W cbar): along-path, normal or moment.
+    """
+    a = ac.aero
+    shape = np.broadcast(alpha, x_cm).shape
+    alpha = np.broadcast_to(alpha, shape)
+    W, S = ac.weight_lb, ac.wing_area_ft2
+    if "elevator" in fixed:
+        el = np.broadcast_to(fixed["elevator"], shape)
+    else:
+        denom = a.CM_elevator - a.CL_elevator * x_cm
+        num = a.CM0 + a.CM_alpha * alpha - (a.CL0 + a.CL_alpha * alpha) * x_cm
+        el = np.where(np.abs(denom) > 1e-12, -num / np.where(denom == 0, 1.0, denom), 0.0)
+    CL = ae.lift_coefficient(a, alpha, el)
+    CD = ae.drag_coefficient(a, CL)
+    gamma = np.broadcast_to(fixed["gamma"], shape) if "gamma" in fixed else np.zeros(shape)
+    V = np.broadcast_to(fixed["V"], shape) if "V" in fixed else np.sqrt(2.0 * W * np.cos(gamma) / (rho * S * CL))
+    if "gamma" not in fixed and "throttle" in fixed:
+        th = np.broadcast_to(fixed["throttle"], shape)
+        for _ in range(4):
+            T = ac.propulsion.thrust_lb(th, V)
+            gamma = np.arcsin((T - 0.5 * rho * V**2 * S * CD) / W)
+            if "V" not in fixed:
+                V = np.sqrt(2.0 * W * np.cos(gamma) / (rho * S * CL))
+    elif "gamma" not in fixed:  # V and elevator fixed: the normal equation gives gamma
+        gamma = branch * np.arccos(0.5 * rho * V**2 * S * CL / W)
+    th = (np.broadcast_to(fixed["throttle"], shape) if "throttle" in fixed else
+          ac.propulsion.throttle_for_thrust(0.5 * rho * V**2 * S * CD + W * np.sin(gamma), V))
+    values = {"V": V, "gamma": gamma, "elevator": el, "throttle": th}
+    u1, u2 = spec.unknowns
+    u = np.stack([alpha, values[u1], values[u2]], axis=-1).astype(float)
+    r = trim_residuals(ac, V, alpha, gamma, el, th, rho, spec.exact_moment, x_cm=x_cm)
+    left_over = {("V", "elevator"): 0, ("elevator", "throttle"): 1, ("gamma", "elevator"): 1}.get(spec.unknowns, 2)
+    reduced = r[left_over] / (W * (ac.chord_ft if left_over == 2 else 1.0))
+    return u, reduced
+
+
+def _starts(ac: Aircraft, spec: TrimSpec, fixed: dict[str, NDArray], rho: float, x_cm: NDArray,
+            per_condition: int = 4) -> NDArray:
+    """Newton starts near every sign change of the reduced residual along alpha.
+
+    Returns an array (n, k, 3), NaN for unused slots; where a condition has no bracket,
+    its last start is the grid point of smallest reduced residual, so that it still
+    reports how close it came.
+    """
+    branches = (1.0, -1.0) if spec.unknowns == ("gamma", "throttle") else (1.0,)
+    starts = []
+    for branch in branches:
+        with np.errstate(all="ignore"):
+            u, red = _guess(ac, spec, ALPHA_GRID_RAD[None, :], fixed, rho, x_cm, branch)
+        n, m = red.shape
+        finite = np.isfinite(red) & _in_domain(spec, u)
+        change = finite[:, :-1] & finite[:, 1:] & (np.sign(red[:, :-1]) != np.sign(red[:, 1:]))
+        # the first `per_condition` sign changes of each row (by grid position)
+        pos = np.where(change, np.arange(m - 1)[None, :], m)
+        first = np.sort(pos, axis=1)[:, :per_condition]
+        has = first < m
+        j = np.minimum(first, m - 2)
+        r0 = np.take_along_axis(red, j, axis=1)
+        r1 = np.take_along_axis(red, j + 1, axis=1)
+        w = np.where(has, r0 / (r0 - r1), 0.0)[..., None]
+        u0 = np.take_along_axis(u, j[..., None], axis=1)
+        u1 = np.take_along_axis(u, (j + 1)[..., None], axis=1)
+        sc = u0 + w * (u1 - u0)
+        closest = np.argmin(np.where(finite, np.abs(red), np.inf), axis=1)
+        fallback = np.take_along_axis(u, closest[:, None, None], axis=1)
+        fallback = np.where(np.isfinite(fallback), fallback, _fallback_start(ac, spec, fixed, rho, x_cm))
+        sc = np.where(has[..., None], sc, np.nan)
+        # the closest-approach start only runs where no bracket was found
+        fallback = np.where(has.any(axis=1)[:, None, None], np.nan, fallback)
+        starts.append(np.concatenate([sc, fallback], axis=1))
+    return np.concatenate(starts, axis=1)
+
+
+def _fallback_start(ac: Aircraft, spec: TrimSpec, fixed: dict[str, NDArray], rho: float, x_cm: NDArray) -> NDArray:
+    """A finite start (alpha 5 deg, guessed unknowns, 100 ft/s) for a row with no usable grid point."""
+    u, _ = _guess(ac, spec, np.array([[5.0 * DEG]]), fixed, rho, x_cm)
+    defaults = {"V": 100.0, "gamma": 0.0, "elevator": 0.0, "throttle": 0.0}
+    for i, name in enumerate(spec.unknowns, start=1):
+        u[..., i] = np.where(np.isfinite(u[..., i]), u[..., i], defaults[name])
+    return u
+
+
+def _in_domain(spec: TrimSpec, u: NDArray) -> NDArray:
+    ok = (u[..., 0] > ALPHA_DOMAIN_RAD[0]) & (u[..., 0] < ALPHA_DOMAIN_RAD[1])
+    for i, name in enumerate(spec.unknowns, start=1):
+        if name == "V":
+            ok &= (u[..., i] > SPEED_DOMAIN_FT_S[0]) & (u[..., i] < SPEED_DOMAIN_FT_S[1])
+        elif name == "gamma":
+            ok &= np.abs(u[..., i]) < 0.5 * math.pi - 1e-6
+        elif name == "elevator":
+            ok &= (u[..., i] > ELEVATOR_DOMAIN_RAD[0]) & (u[..., i] < ELEVATOR_DOMAIN_RAD[1])
+        else:
+            ok &= u[..., i] >= -1e-9
+    return ok
+
+
+def solve_batch(
+    ac: Aircraft,
+    spec: TrimSpec,
+    x_cm: ArrayLike | None = None,
+    h_ft: float = 0.0,
+    varying: dict[str, NDArray] | None = None,
+) -> BatchTrim:
+    """Trim at every mass-centre position in `x_cm` (fractions of cbar), all at once.
+
+    Parameters
+    ----------
+    ac : Aircraft
+    spec : TrimSpec
+        What is fixed (two of V, gamma, elevator, throttle).
+    x_cm : array_like, shape (n,), optional
+        Mass-centre positions; default the aircraft's.
+    h_ft : float
+        Height (ft) for the density.
+    varying : dict, optional
+        Per-condition values (arrays of length n) of some fixed variables, replacing
+        the spec's value: e.g. ``{"V": speeds}`` for a scan over speed.
+    """
+    xs = np.atleast_1d(np.asarray(ac.x_cm if x_cm is None else x_cm, dtype=float))
+    varying = varying or {}
+    n = max([xs.size, *(np.size(v) for v in varying.values())])
+    xs = np.broadcast_to(xs, (n,)).copy()
+    rho = float(ac.atmosphere.density(h_ft))
+    fixed = {k: np.broadcast_to(np.asarray(varying.get(k, v), dtype=float), (n,)).reshape(n, 1)
+             for k, v in spec.fixed.items()}
+    x_grid = xs[:, None]
+    u0 = _starts(ac, spec, fixed, rho, x_grid)
+    s = u0.shape[1]
+    scale = np.array([1.0, 1.0, ac.chord_ft]) * max(ac.weight_lb, 1.0)
+    x_flat = np.broadcast_to(x_grid, (n, s)).reshape(-1)
+    fixed_flat = {k: np.broadcast_to(v, (n, s)).reshape(-1) for k, v in fixed.items()}
+
+    index = np.arange(n * s)
+
+    def residual_rows(u: NDArray, rows_idx: NDArray) -> NDArray:
+        f = {k: v[rows_idx] for k, v in fixed_flat.items()}
+        return _residual(ac, spec, u, f, rho, x_flat[rows_idx])
+
+    u, r = _newton_rows(residual_rows, u0.reshape(-1, 3), index, scale, lambda v: _in_domain(spec, v))
+    u = u.reshape(n, s, 3)
+    r = r.reshape(n, s, 3)
+    return _collect(ac, spec, xs, u, r, scale, rho, {k: v[:, 0] for k, v in fixed.items()})
+
+
+def _newton_rows(
+    residual_rows: Callable[[NDArray, NDArray], NDArray],
+    u0: NDArray,
+    index: NDArray,
+    scale: NDArray,
+    valid: Callable[[NDArray], NDArray],
+) -> tuple[NDArray, NDArray]:
+    """Damped Newton on stacked 3-by-3 systems, each row with its own fixed parameters.
+
+    The Jacobian is exact by complex step (J[:, :, j] = Im f(u + i h e_j) / h); a step is
+    halved until the scaled residual norm decreases and the iterate stays in the domain.
+    Rows stop when converged (|r| <= RESIDUAL_TOL * scale) or stalled.
+    """
+    current = {"rows": index}
+
+    def residual(u: NDArray) -> NDArray:
+        rows = current["rows"]
+        reps = u.shape[0] // rows.size
+        return residual_rows(u, np.repeat(rows, reps) if reps > 1 else rows)
+
+    u = u0.copy()
+    r = np.empty_like(u)
+    active = np.isfinite(u).all(axis=-1)
+    polished = np.zeros(u.shape[0], dtype=int)
+    h = 1e-30
+    eye = np.eye(3)
+    with np.errstate(all="ignore"):
+        r[:] = np.nan
+        current["rows"] = index[active]
+        r[active] = residual(u[active])
+        for _ in range(MAX_ITER):
+            idx = np.nonzero(active)[0]
+            if idx.size == 0:
+                break
+            current["rows"] = index[idx]
+            x = u[idx]
+            rx = r[idx]
+            xc = x[:, None, :] + 1j * h * eye[None, :, :]
+            J = residual(xc.reshape(-1, 3)).imag.reshape(idx.size, 3, 3).transpose(0, 2, 1) / h
+            singular = ~np.isfinite(J).all(axis=(1, 2))
+            J[singular] = eye
+            det = np.linalg.det(J / scale[None, :, None])
+            singular |= ~np.isfinite(det) | (np.abs(det) < 1e-250)
+            J[singular] = eye
+            step = -np.linalg.solve(J, rx[..., None])[..., 0]
+            norm0 = np.linalg.norm(rx / scale, axis=-1)
+            lam = 1.0
+            accepted = np.zeros(idx.size, dtype=bool)
+            new_x = x.copy()
+            new_r = rx.copy()
+            todo = np.arange(idx.size)
+            for _ in range(14):
+                trial = x[todo] + lam * step[todo]
+                ok = valid(trial)
+                rt = np.full_like(trial, np.inf)
+                if ok.any():
+                    current["rows"] = index[idx[todo[ok]]]
+                    rt[ok] = residual(trial[ok])
+                nt = np.linalg.norm(rt / scale, axis=-1)
+                take = np.isfinite(nt) & (nt <= norm0[todo] * (1 - 1e-4 * lam))
+                new_x[todo[take]] = trial[take]
+                new_r[todo[take]] = rt[take]
+                accepted[todo[take]] = True
+                todo = todo[~take]
+                if todo.size == 0:
+                    break
+                lam *= 0.5
+            u[idx] = new_x
+            r[idx] = new_r
+            converged = (np.abs(new_r) <= RESIDUAL_TOL * scale).all(axis=-1)
+            polished[idx] += converged
+            # past convergence, keep stepping down to the rounding floor (a step that no
+            # longer lowers the residual is refused and ends the row)
+            active[idx[(polished[idx] > POLISH_STEPS) | ~accepted | singular]] = False
+    return u, r
+
+
+def _collect(ac: Aircraft, spec: TrimSpec, xs: NDArray, u: NDArray, r: NDArray, scale: NDArray,
+             rho: float, fixed: dict[str, NDArray]) -> BatchTrim:
+    n, s, _ = u.shape
+    converged = (np.abs(r) <= RESIDUAL_TOL * scale).all(axis=-1) & _in_domain(spec, u)
+    # distinct roots: sort converged starts by alpha, drop near-duplicates
+    key = np.where(converged, u[..., 0], np.inf)
+    order = np.argsort(key, axis=1)
+    us = np.take_along_axis(u, order[..., None], axis=1)
+    cs = np.take_along_axis(converged, order, axis=1)
+    diff = np.abs(np.diff(us, axis=1)) / (np.abs(us[:, 1:]) + np.array([1.0, 1.0, 1.0]))
+    distinct = np.concatenate([cs[:, :1], cs[:, 1:] & (diff.max(axis=-1) > 1e-6)], axis=1)
+    n_solutions = distinct.sum(axis=1)
+    full = _full_vars(spec, us, {k: np.broadcast_to(v[:, None], (n, s)) for k, v in fixed.items()})
+    score = _preference(ac, full) + np.where(distinct, 0.0, np.inf)
+    best = np.argmin(score, axis=1)
+    pick = np.take_along_axis(us, best[:, None, None], axis=1)[:, 0]
+    has = n_solutions > 0
+    nan3 = np.full(3, np.nan)
+    chosen = np.where(has[:, None], pick, nan3)
+    values = _full_vars(spec, chosen, fixed)
+    res = np.where(has[:, None], _residual(ac, spec, pick, fixed, rho, xs), np.nan)
+    # closest approach where nothing converged
+    norm = np.where(np.isfinite(r).all(axis=-1), np.linalg.norm(r / scale, axis=-1), np.inf)
+    closest = np.argmin(norm, axis=1)
+    best_r = np.take_along_axis(r, closest[:, None, None], axis=1)[:, 0]
+    best_u = np.take_along_axis(u, closest[:, None, None], axis=1)[:, 0]
+    others = [us[i][distinct[i] & (np.arange(s) != best[i])] for i in range(n)] if (n_solutions > 1).any() else [
+        np.empty((0, 3))] * n
+    return BatchTrim(
+        x_cm=xs,
+        V_ft_s=np.asarray(values["V"], dtype=float) * np.ones(n),
+        alpha_rad=np.asarray(values["alpha"], dtype=float),
+        gamma_rad=np.asarray(values["gamma"], dtype=float) * np.ones(n),
+        elevator_rad=np.asarray(values["elevator"], dtype=float) * np.ones(n),
+        throttle=np.asarray(values["throttle"], dtype=float) * np.ones(n),
+        residual=res,
+        n_solutions=n_solutions,
+        best_residual=best_r,
+        best_point=best_u,
+        others=others,
+    )
+
+
+def _preference(ac: Aircraft, v: dict[str, NDArray]) -> NDArray:
+    """Lower is what a pilot would fly: inside the file's limits, then the lowest alpha."""
+    lim = ac.limits
+    alpha = v["alpha"]
+    penalty = ((alpha < lim.alpha_rad[0]) | (alpha > lim.alpha_rad[1])).astype(float)
+    el = v["elevator"]
+    penalty += ((el < lim.elevator_rad[0]) | (el > lim.elevator_rad[1])).astype(float)
+    if lim.throttle is not None:
+        th = v["throttle"]
+        penalty += ((th < lim.throttle[0] - 1e-9) | (th > lim.throttle[1] + 1e-9)).astype(float)
+    return np.nan_to_num(penalty * 100.0 + alpha, nan=np.inf)
+
+
+def _point(ac: Aircraft, spec: TrimSpec, u: NDArray, x_cm: float, rho: float) -> TrimPoint:
+    v = _full_vars(spec, u[None, :], {k: np.array([val]) for k, val in spec.fixed.items()})
+    V, alpha, gamma = float(v["V"][0]), float(v["alpha"][0]), float(v["gamma"][0])
+    el, th = float(v["elevator"][0]), float(v["throttle"][0])
+    r = trim_residuals(ac, V, alpha, gamma, el, th, rho, spec.exact_moment, x_cm=x_cm)
+    CL = float(ae.lift_coefficient(ac.aero, alpha, el))
+    CD = float(ae.drag_coefficient(ac.aero, CL))
+    return TrimPoint(
+        V_ft_s=V, alpha_rad=alpha, gamma_rad=gamma, theta_rad=alpha + gamma, elevator_rad=el, throttle=th,
+        thrust_lb=float(ac.propulsion.thrust_lb(th, V)), CL=CL, CD=CD, L_over_D=CL / CD,
+        residual=(float(r[0]), float(r[1]), float(r[2])),
+    )
+
+
+def _warnings(ac: Aircraft, p: TrimPoint, margin: float) -> list[str]:
+    lim = ac.limits
+    d = 180.0 / math.pi
+    out = []
+    if not lim.alpha_rad[0] <= p.alpha_rad <= lim.alpha_rad[1]:
+        beyond = " (beyond stall: the linear lift model does not hold there)" if p.alpha_rad > lim.alpha_rad[1] else ""
+        out.append(f"alpha = {p.alpha_rad * d:.2f} deg is outside the aircraft's limits "
+                   f"[{lim.alpha_rad[0] * d:g}, {lim.alpha_rad[1] * d:g}] deg{beyond}")
+    if not lim.elevator_rad[0] <= p.elevator_rad <= lim.elevator_rad[1]:
+        out.append(f"elevator = {p.elevator_rad * d:.2f} deg is outside the aircraft's limits "
+                   f"[{lim.elevator_rad[0] * d:g}, {lim.elevator_rad[1] * d:g}] deg")
+    if lim.throttle is not None and not lim.throttle[0] - 1e-9 <= p.throttle <= lim.throttle[1] + 1e-9:
+        out.append(f"throttle = {p.throttle:.4g} is outside the aircraft's limits "
+                   f"[{lim.throttle[0]:g}, {lim.throttle[1]:g}] {ac.propulsion.throttle_unit}")
+    if p.CL < 0:
+        out.append(f"CL = {p.CL:.4f} is negative: this equilibrium flies with negative lift")
+    if margin < -1e-12:
+        out.append(f"the cg is behind the neutral point (static margin {margin:.4f} cbar): "
+                   "this trim is statically unstable")
+    return out
+
+
+def _others_warning(ac: Aircraft, kind: str, others: tuple[TrimPoint, ...]) -> str:
+    d = 180.0 / math.pi
+    lim = ac.limits.alpha_rad
+    parts = [f"V = {p.V_ft_s:.1f} ft/s, alpha = {p.alpha_rad * d:.2f} deg"
+             + (" (outside the alpha limits)" if not lim[0] <= p.alpha_rad <= lim[1] else "") for p in others]
+    return (f"{len(others) + 1} {kind} equilibria exist; reporting the one a pilot would fly (inside the limits, "
+            f"lowest alpha); also: {'; '.join(parts)} (see other_solutions)")
+
+
+def trim(ac: Aircraft, spec: TrimSpec, h_ft: float = 0.0) -> TrimResult:
+    """The trim of one condition, with every other equilibrium and warnings.
+
+    Parameters
+    ----------
+    ac : Aircraft
+    spec : TrimSpec
+        Two fixed variables of (V, gamma, elevator, throttle).
+    h_ft : float
+        Height (ft) for the density (matters with the ISA atmosphere).
+
+    Raises
+    ------
+    NoSolutionError
+        No equilibrium in the physical domain; the message says why in flight terms
+        and how close the solver came (residual of each equation).
+    """
+    from aerotool.core.trim_explain import explain_no_trim
+
+    batch = solve_batch(ac, spec, h_ft=h_ft)
+    rho = float(ac.atmosphere.density(h_ft))
+    kind = spec.describe()
+    if batch.n_solutions[0] == 0:
+        raise explain_no_trim(ac, spec, h_ft, batch.best_point[0], batch.best_residual[0])
+    chosen = np.array([batch.alpha_rad[0], *(_unknown_values(spec, batch))])
+    solution = _point(ac, spec, chosen, ac.x_cm, rho)
+    others = tuple(_point(ac, spec, u, ac.x_cm, rho) for u in batch.others[0])
+    margin = float(ae.static_margin(ac.aero, ac.x_cm))
+    return TrimResult(
+        aircraft=ac.name, kind=kind, spec=spec, solution=solution, other_solutions=others, x_cm=ac.x_cm,
+        static_margin=margin, h_ft=h_ft, rho_slug_ft3=rho, throttle_unit=ac.propulsion.throttle_unit,
+        warnings=tuple(_warnings(ac, solution, margin) + ([_others_warning(ac, kind, others)] if others else [])),
+    )
+
+
+def _unknown_values(spec: TrimSpec, b: BatchTrim) -> list[float]:
+    columns = {"V": b.V_ft_s, "gamma": b.gamma_rad, "elevator": b.elevator_rad, "throttle": b.throttle}
+    return [float(columns[name][0]) for name in spec.unknowns]

@@ -1,0 +1,186 @@
+"""``coeffs --png``: one sheet with the coefficient plots of exercises 14 and 16 (a)-(k).
+
+matplotlib is imported inside :func:`save_coefficient_sheet` only, so commands that do
+not plot never pay for it. The object-oriented ``Figure`` API with the Agg canvas is used:
+no pyplot, no global backend state, no display needed.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from aerotool.core.results import CoefficientTable
+from aerotool.output.files import write_atomic
+from aerotool.output.records import x_label
+
+DEG = 180.0 / math.pi
+
+MARKERS_UP_TO = 30
+"""Curves with at most this many alphas are drawn with point markers."""
+
+
+def _gap_at_sign_change(
+    x: NDArray[np.float64], y: NDArray[np.float64], CL: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """`x`, `y` with a NaN point inserted between every two points where CL changes sign.
+
+    x_cp and CMalpha_cp are singular where CL crosses 0. The core already drops values
+    beyond the clip, but with a coarse alpha step both neighbours of the singularity can
+    lie inside it; a plotted line would then join +large to -large in a vertical spike.
+    A NaN between them breaks the line without losing either point.
+    """
+    flips = np.nonzero(np.signbit(CL[1:]) != np.signbit(CL[:-1]))[0] + 1
+    return np.insert(np.asarray(x, dtype=float), flips, np.nan), np.insert(np.asarray(y, dtype=float), flips, np.nan)
+
+
+def _plot_broken(ax: Any, x: NDArray[np.float64], y: NDArray[np.float64], color: str, marker: str | None) -> None:
+    """Plot a curve with gaps, marking the finite points that have no finite neighbour.
+
+    A line needs two points, so a lone value between the singularity and the clip would
+    otherwise not be drawn at all.
+    """
+    ax.plot(x, y, color=color, marker=marker)
+    finite = np.isfinite(y)
+    before = np.concatenate([[False], finite[:-1]])
+    after = np.concatenate([finite[1:], [False]])
+    lone = finite & ~before & ~after
+    if lone.any():
+        ax.plot(x[lone], y[lone], "o", color=color, ms=4)
+
+
+def _zero_lift_alpha_deg(alpha_deg: NDArray[np.float64], CL: NDArray[np.float64]) -> float | None:
+    """Alpha (deg) where the plotted CL crosses zero (linear interpolation), if it does."""
+    flips = np.nonzero(np.signbit(CL[1:]) != np.signbit(CL[:-1]))[0]
+    if flips.size == 0:
+        return None
+    i = int(flips[0])
+    a0, a1, c0, c1 = alpha_deg[i], alpha_deg[i + 1], CL[i], CL[i + 1]
+    return float(a0 - c0 * (a1 - a0) / (c1 - c0)) if c1 != c0 else float(a0)
+
+
+def _point_label(x: float, z: float) -> str:
+    """Legend text of a moment point, e.g. ``x = 0.25 cbar`` (``, z = ...`` if z != 0)."""
+    return f"x = {x_label(x)} cbar" + (f", z = {x_label(z)} cbar" if z != 0 else "")
+
+
+def _zero_line(ax: Any, *curves: NDArray[np.float64]) -> None:
+    """A thin line at 0 where the curves cross it (not forcing 0 into a range that lacks it)."""
+    values = np.concatenate([np.ravel(c) for c in curves])
+    values = values[np.isfinite(values)]
+    if values.size and values.min() < 0 < values.max():
+        ax.axhline(0.0, color="0.4", lw=0.8)
+
+
+def _style(ax: Any, title: str, xlabel: str, ylabel: str) -> None:
+    ax.set_title(title, fontsize=11)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.35)
+
+
+def save_coefficient_sheet(table: CoefficientTable, path: Path) -> None:
+    """Render the coefficient sheet of `table` as a PNG at `path`, written atomically.
+
+    Panels (3 x 3): CL vs alpha (3.13/3.31); drag polar CD vs CL (3.14); CL/CD vs alpha;
+    CX and CZ vs alpha (3.12); exact CM (3.17/3.18) and approximate CM (3.20) vs alpha for
+    every requested point, on a shared CM axis; their difference; x_cp vs alpha (3.22),
+    with the values beyond the table's clip (|x_cp| > clip cbar, around CL = 0) left
+    out; and CMalpha_cp vs alpha.
+
+    Parameters
+    ----------
+    table : CoefficientTable
+        The curves to plot (from :func:`aerotool.core.curves.coefficient_table`).
+    path : Path
+        The PNG file to write. Nothing is written if rendering fails.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    a = table.alpha_rad * DEG
+    alpha_label = "alpha [deg]"
+    marker = "." if a.size <= MARKERS_UP_TO else None  # a coarse grid shows its points
+    fig = Figure(figsize=(16, 13), dpi=110, layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(3, 3)
+    colors = [f"C{i % 10}" for i in range(table.x.size)]
+    points = [_point_label(float(x), float(z)) for x, z in zip(table.x, table.z, strict=True)]
+
+    ax = axes[0, 0]
+    ax.plot(a, table.CL, color="C0", marker=marker)
+    _zero_line(ax, table.CL)
+    _style(ax, "lift coefficient CL vs alpha (3.13, 3.31)", alpha_label, "CL [-]")
+
+    ax = axes[0, 1]
+    ax.plot(table.CL, table.CD, color="C1", marker=marker)
+    _style(ax, "drag polar CD vs CL (3.14)", "CL [-]", "CD [-]")
+
+    ax = axes[0, 2]
+    ax.plot(a, table.L_over_D, color="C2", marker=marker)
+    _zero_line(ax, table.L_over_D)
+    if np.isfinite(table.L_over_D).any():
+        i_best = int(np.nanargmax(table.L_over_D))
+        right_half = i_best > a.size / 2
+        ax.plot(a[i_best], table.L_over_D[i_best], "o", color="C2")
+        ax.annotate(f"largest: {table.L_over_D[i_best]:.3g} at {a[i_best]:.3g} deg",
+                    (a[i_best], table.L_over_D[i_best]), textcoords="offset points",
+                    xytext=(-6 if right_half else 6, -14), ha="right" if right_half else "left", fontsize=9)
+    _style(ax, "lift-to-drag ratio CL/CD vs alpha", alpha_label, "CL/CD [-]")
+
+    ax = axes[1, 0]
+    ax.plot(a, table.CX, color="C3", marker=marker, label="CX (+ forward)")
+    ax.plot(a, table.CZ, color="C4", marker=marker, label="CZ (+ down)")
+    _zero_line(ax, table.CX, table.CZ)
+    ax.legend(fontsize=9)
+    _style(ax, "body-axis force coefficients CX, CZ (3.12)", alpha_label, "CX, CZ [-]")
+
+    ax_exact, ax_approx, ax_diff = axes[1, 1], axes[1, 2], axes[2, 2]
+    for i, (label, color) in enumerate(zip(points, colors, strict=True)):
+        ax_exact.plot(a, table.CM_exact[i], color=color, marker=marker, label=label)
+        ax_approx.plot(a, table.CM_approx[i], color=color, marker=marker, label=label)
+        ax_diff.plot(a, table.CM_exact[i] - table.CM_approx[i], color=color, marker=marker, label=label)
+    for ax, curves in ((ax_exact, table.CM_exact), (ax_approx, table.CM_approx),
+                       (ax_diff, table.CM_exact - table.CM_approx)):
+        _zero_line(ax, curves)
+        ax.legend(fontsize=9)
+    # One CM scale for exact and approximate, so the two panels compare by eye.
+    cm_all = np.concatenate([table.CM_exact.ravel(), table.CM_approx.ravel()])
+    cm_all = cm_all[np.isfinite(cm_all)]
+    if cm_all.size:
+        low, high = float(cm_all.min()), float(cm_all.max())
+        pad = 0.05 * (high - low) if high > low else 0.05 * max(abs(high), 1.0)
+        for ax in (ax_exact, ax_approx):
+            ax.set_ylim(low - pad, high + pad)
+    _style(ax_exact, "exact CM about x: CM_R + CZ x - CX z (3.17)", alpha_label, "CM [-]")
+    _style(ax_approx, "approximate CM about x: CM_R - CL x (3.20)", alpha_label, "CM [-]")
+    _style(ax_diff, "exact - approximate CM", alpha_label, "delta CM [-]")
+
+    a0 = _zero_lift_alpha_deg(a, table.CL)
+    clip_note = f"not shown where |x_cp| > {table.x_cp_clip:g} cbar (CL near 0)"
+    ax = axes[2, 0]
+    _plot_broken(ax, *_gap_at_sign_change(a, table.x_cp, table.CL), color="C5", marker=marker)
+    _zero_line(ax, table.x_cp)
+    _style(ax, f"centre of pressure x_cp = CM_R/CL (3.22)\n{clip_note}", alpha_label, "x_cp [cbar, + fwd of R]")
+
+    ax = axes[2, 1]
+    _plot_broken(ax, *_gap_at_sign_change(a, table.CMalpha_cp, table.CL), color="C6", marker=marker)
+    _zero_line(ax, table.CMalpha_cp)
+    _style(ax, f"CMalpha about the cp (3.24 at x_cp)\n{clip_note}", alpha_label, "CMalpha_cp [1/rad]")
+
+    if a0 is not None:
+        for ax in (axes[2, 0], axes[2, 1]):
+            ax.axvline(a0, color="0.5", lw=0.8, ls="--", label=f"CL = 0 at alpha = {a0:.3g} deg")
+            ax.legend(fontsize=9)
+
+    fig.suptitle(f"{table.aircraft}: static aerodynamic coefficients, elevator {table.elevator_rad * DEG:.4g} deg\n"
+                 "data about the reference point R; x = point on the zero-alpha line, + forward of R, fraction of cbar",
+                 fontsize=13)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", metadata={"Software": "aerotool"})
+    write_atomic(path, buf.getvalue())
