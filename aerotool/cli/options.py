@@ -43,6 +43,15 @@ XcmListOpt = Annotated[
         help="Mass-centre position(s), fraction of cbar, + forward of R (default: the file's).",
     ),
 ]
+XcmRangeOpt = Annotated[
+    str,
+    typer.Option(
+        "--x-cm",
+        metavar="START:STOP:STEP|LIST",
+        help="Mass-centre positions to sweep, fractions of cbar, + forward of R (e.g. -0.3:0.3:0.01).",
+        show_default=False,
+    ),
+]
 XcmOpt = Annotated[
     Optional[str],
     typer.Option("--x-cm", metavar="X", help="Mass-centre position, fraction of cbar, + forward of R (default: the file's)."),

@@ -55,7 +55,8 @@ def values(option: str, text: str, dimension: u.Dimension = u.DIMENSIONLESS, def
         count = int(math.floor((stop - start) / step + 1e-9)) + 1
         if count > MAX_RANGE_POINTS:
             raise InputError(f"{option}: {count} points is more than {MAX_RANGE_POINTS}; use a larger STEP")
-        return start + step * np.arange(count)
+        # round away the float residue of start + i*step (0.1*3 -> 0.30000000000000004)
+        return np.round(start + step * np.arange(count), 12)
     items = [p for p in text.split(",")]
     if not text or any(not p.strip() for p in items):
         raise InputError(f"{option}: expected a comma-separated list such as 0.25,0,-0.2588, got {text!r}")

@@ -38,6 +38,8 @@ RESIDUAL_TOL = 1e-9
 """Convergence: |force residual| < RESIDUAL_TOL * max(W, 1 lb) and |moment| likewise * cbar;
 then a few more Newton steps take the residual down to rounding (~1e-10 lb)."""
 MAX_ITER = 60
+GUESS_SWEEPS = 4
+BISECTIONS = 10
 POLISH_STEPS = 3
 
 
@@ -117,6 +119,8 @@ class BatchTrim:
         Where no trim converged: alpha and the two unknowns at that closest point.
     others : list of ndarray
         Per condition, the other solutions' unknown vectors (k, 3): alpha, u1, u2.
+    reverse_thrust : ndarray of bool, shape (n,)
+        An equilibrium exists but needs a negative throttle (then `best_point` is it).
     """
 
     x_cm: NDArray
@@ -130,6 +134,7 @@ class BatchTrim:
     best_residual: NDArray
     best_point: NDArray
     others: list[NDArray]
+    reverse_thrust: NDArray
 
 
 def _full_vars(spec: TrimSpec, u: NDArray, fixed: dict[str, NDArray]) -> dict[str, NDArray]:
@@ -167,30 +172,39 @@ def _guess(ac: Aircraft, spec: TrimSpec, alpha: NDArray, fixed: dict[str, NDArra
         The left-over equation, scaled by W (or W cbar): along-path, normal or moment.
     """
     a = ac.aero
+    p = ac.propulsion
     shape = np.broadcast(alpha, x_cm).shape
     alpha = np.broadcast_to(alpha, shape)
-    W, S = ac.weight_lb, ac.wing_area_ft2
-    if "elevator" in fixed:
-        el = np.broadcast_to(fixed["elevator"], shape)
-    else:
-        denom = a.CM_elevator - a.CL_elevator * x_cm
-        num = a.CM0 + a.CM_alpha * alpha - (a.CL0 + a.CL_alpha * alpha) * x_cm
-        el = np.where(np.abs(denom) > 1e-12, -num / np.where(denom == 0, 1.0, denom), 0.0)
-    CL = ae.lift_coefficient(a, alpha, el)
-    CD = ae.drag_coefficient(a, CL)
-    gamma = np.broadcast_to(fixed["gamma"], shape) if "gamma" in fixed else np.zeros(shape)
-    V = np.broadcast_to(fixed["V"], shape) if "V" in fixed else np.sqrt(2.0 * W * np.cos(gamma) / (rho * S * CL))
-    if "gamma" not in fixed and "throttle" in fixed:
-        th = np.broadcast_to(fixed["throttle"], shape)
-        for _ in range(4):
-            T = ac.propulsion.thrust_lb(th, V)
-            gamma = np.arcsin((T - 0.5 * rho * V**2 * S * CD) / W)
-            if "V" not in fixed:
-                V = np.sqrt(2.0 * W * np.cos(gamma) / (rho * S * CL))
-    elif "gamma" not in fixed:  # V and elevator fixed: the normal equation gives gamma
-        gamma = branch * np.arccos(0.5 * rho * V**2 * S * CL / W)
-    th = (np.broadcast_to(fixed["throttle"], shape) if "throttle" in fixed else
-          ac.propulsion.throttle_for_thrust(0.5 * rho * V**2 * S * CD + W * np.sin(gamma), V))
+    W, S, c = ac.weight_lb, ac.wing_area_ft2, ac.chord_ft
+    s_t, c_t = np.sin(alpha - p.thrust_angle_rad), np.cos(alpha - p.thrust_angle_rad)
+
+    def given(name: str, default: float) -> NDArray:
+        return np.broadcast_to(fixed[name], shape) if name in fixed else np.full(shape, default)
+
+    el, gamma, th = given("elevator", 0.0), given("gamma", 0.0), given("throttle", 0.0)
+    V = given("V", 0.0)
+    if "V" not in fixed:
+        V = np.sqrt(2.0 * W / (rho * S * ae.lift_coefficient(a, alpha, el)))
+    # fixed-point sweeps: each unknown enforces "its" equation with the others held
+    for _ in range(GUESS_SWEEPS):
+        T = p.thrust_lb(th, V)
+        qS = 0.5 * rho * V**2 * S
+        if "elevator" not in fixed:  # CM about the cm (3.20) + e_T T = 0, linear in el
+            denom = a.CM_elevator - a.CL_elevator * x_cm
+            num = a.CM0 + a.CM_alpha * alpha - (a.CL0 + a.CL_alpha * alpha) * x_cm + p.thrust_moment_arm_ft * T / (qS * c)
+            el = -num / np.where(np.abs(denom) > 1e-12, denom, np.nan)
+        CL = ae.lift_coefficient(a, alpha, el)
+        CD = ae.drag_coefficient(a, CL)
+        if "V" not in fixed:  # normal equation: qbar S CL = W cos(gamma) - T sin(alpha - eps)
+            V = np.sqrt(2.0 * (W * np.cos(gamma) - T * s_t) / (rho * S * CL))
+            qS = 0.5 * rho * V**2 * S
+            T = p.thrust_lb(th, V)
+        if "gamma" not in fixed and "throttle" in fixed:  # along-path equation
+            gamma = np.arcsin((T * c_t - qS * CD) / W)
+        elif "gamma" not in fixed:  # V and elevator fixed: the normal equation gives gamma
+            gamma = branch * np.arccos((qS * CL + T * s_t) / W)
+        if "throttle" not in fixed:  # along-path equation: T cos(alpha - eps) = D + W sin(gamma)
+            th = p.throttle_for_thrust((qS * CD + W * np.sin(gamma)) / c_t, V)
     values = {"V": V, "gamma": gamma, "elevator": el, "throttle": th}
     u1, u2 = spec.unknowns
     u = np.stack([alpha, values[u1], values[u2]], axis=-1).astype(float)
@@ -221,17 +235,40 @@ def _starts(ac: Aircraft, spec: TrimSpec, fixed: dict[str, NDArray], rho: float,
         first = np.sort(pos, axis=1)[:, :per_condition]
         has = first < m
         j = np.minimum(first, m - 2)
+        # refine each bracket by bisection on the reduced residual (cheap, all at once)
+        a0 = ALPHA_GRID_RAD[j]
+        a1 = ALPHA_GRID_RAD[j + 1]
         r0 = np.take_along_axis(red, j, axis=1)
-        r1 = np.take_along_axis(red, j + 1, axis=1)
-        w = np.where(has, r0 / (r0 - r1), 0.0)[..., None]
-        u0 = np.take_along_axis(u, j[..., None], axis=1)
-        u1 = np.take_along_axis(u, (j + 1)[..., None], axis=1)
-        sc = u0 + w * (u1 - u0)
-        closest = np.argmin(np.where(finite, np.abs(red), np.inf), axis=1)
+        for _ in range(BISECTIONS):
+            mid = 0.5 * (a0 + a1)
+            with np.errstate(all="ignore"):
+                _, rm = _guess(ac, spec, mid, fixed, rho, x_cm, branch)
+            left = np.sign(rm) == np.sign(r0)
+            a0 = np.where(left, mid, a0)
+            r0 = np.where(left, rm, r0)
+            a1 = np.where(left, a1, mid)
+        with np.errstate(all="ignore"):
+            sc, _ = _guess(ac, spec, 0.5 * (a0 + a1), fixed, rho, x_cm, branch)
+        sc = np.where(has[..., None], sc, np.nan)
+        # a pair of roots closer than the grid spacing shows no sign change, only a dip of
+        # |reduced| towards zero: start from both neighbours of such a local minimum
+        mag = np.where(finite, np.abs(red), np.inf)
+        inner = mag[:, 1:-1]
+        step = np.maximum(np.abs(red[:, 2:] - red[:, 1:-1]), np.abs(red[:, 1:-1] - red[:, :-2]))
+        dip = ((inner < mag[:, :-2]) & (inner < mag[:, 2:]) & ((inner < 2.0 * step) | (inner < 1e-2))
+               & ~change[:, 1:] & ~change[:, :-1])
+        dpos = np.where(dip, np.arange(1, m - 1)[None, :], m)
+        dj = np.sort(dpos, axis=1)[:, :1]
+        dhas = dj < m
+        dj = np.minimum(dj, m - 2)
+        for shift in (-1, 1):
+            nb = np.take_along_axis(u, (dj + shift)[..., None], axis=1)
+            starts.append(np.where(dhas[..., None], nb, np.nan))
+        has = has | dhas.any(axis=1, keepdims=True)
+        # the closest-approach start only runs where no bracket was found
+        closest = np.argmin(mag, axis=1)
         fallback = np.take_along_axis(u, closest[:, None, None], axis=1)
         fallback = np.where(np.isfinite(fallback), fallback, _fallback_start(ac, spec, fixed, rho, x_cm))
-        sc = np.where(has[..., None], sc, np.nan)
-        # the closest-approach start only runs where no bracket was found
         fallback = np.where(has.any(axis=1)[:, None, None], np.nan, fallback)
         starts.append(np.concatenate([sc, fallback], axis=1))
     return np.concatenate(starts, axis=1)
@@ -246,7 +283,8 @@ def _fallback_start(ac: Aircraft, spec: TrimSpec, fixed: dict[str, NDArray], rho
     return u
 
 
-def _in_domain(spec: TrimSpec, u: NDArray) -> NDArray:
+def _in_domain(spec: TrimSpec, u: NDArray, physical: bool = True) -> NDArray:
+    """Inside the searched domain; `physical` also requires throttle >= 0 (no reverse thrust)."""
     ok = (u[..., 0] > ALPHA_DOMAIN_RAD[0]) & (u[..., 0] < ALPHA_DOMAIN_RAD[1])
     for i, name in enumerate(spec.unknowns, start=1):
         if name == "V":
@@ -255,7 +293,7 @@ def _in_domain(spec: TrimSpec, u: NDArray) -> NDArray:
             ok &= np.abs(u[..., i]) < 0.5 * math.pi - 1e-6
         elif name == "elevator":
             ok &= (u[..., i] > ELEVATOR_DOMAIN_RAD[0]) & (u[..., i] < ELEVATOR_DOMAIN_RAD[1])
-        else:
+        elif physical:
             ok &= u[..., i] >= -1e-9
     return ok
 
@@ -302,7 +340,7 @@ def solve_batch(
         f = {k: v[rows_idx] for k, v in fixed_flat.items()}
         return _residual(ac, spec, u, f, rho, x_flat[rows_idx])
 
-    u, r = _newton_rows(residual_rows, u0.reshape(-1, 3), index, scale, lambda v: _in_domain(spec, v))
+    u, r = _newton_rows(residual_rows, u0.reshape(-1, 3), index, scale, lambda v: _in_domain(spec, v, False))
     u = u.reshape(n, s, 3)
     r = r.reshape(n, s, 3)
     return _collect(ac, spec, xs, u, r, scale, rho, {k: v[:, 0] for k, v in fixed.items()})
@@ -388,7 +426,9 @@ def _newton_rows(
 def _collect(ac: Aircraft, spec: TrimSpec, xs: NDArray, u: NDArray, r: NDArray, scale: NDArray,
              rho: float, fixed: dict[str, NDArray]) -> BatchTrim:
     n, s, _ = u.shape
-    converged = (np.abs(r) <= RESIDUAL_TOL * scale).all(axis=-1) & _in_domain(spec, u)
+    roots = (np.abs(r) <= RESIDUAL_TOL * scale).all(axis=-1) & _in_domain(spec, u, False)
+    converged = roots & _in_domain(spec, u)
+    reverse = roots & ~converged  # equilibria that need negative thrust
     # distinct roots: sort converged starts by alpha, drop near-duplicates
     key = np.where(converged, u[..., 0], np.inf)
     order = np.argsort(key, axis=1)
@@ -408,6 +448,7 @@ def _collect(ac: Aircraft, spec: TrimSpec, xs: NDArray, u: NDArray, r: NDArray, 
     res = np.where(has[:, None], _residual(ac, spec, pick, fixed, rho, xs), np.nan)
     # closest approach where nothing converged
     norm = np.where(np.isfinite(r).all(axis=-1), np.linalg.norm(r / scale, axis=-1), np.inf)
+    norm = np.where(reverse, 0.0, norm)  # a reverse-thrust root is "closest" and explains the failure
     closest = np.argmin(norm, axis=1)
     best_r = np.take_along_axis(r, closest[:, None, None], axis=1)[:, 0]
     best_u = np.take_along_axis(u, closest[:, None, None], axis=1)[:, 0]
@@ -425,6 +466,7 @@ def _collect(ac: Aircraft, spec: TrimSpec, xs: NDArray, u: NDArray, r: NDArray, 
         best_residual=best_r,
         best_point=best_u,
         others=others,
+        reverse_thrust=reverse.any(axis=1),
     )
 
 
@@ -509,7 +551,8 @@ def trim(ac: Aircraft, spec: TrimSpec, h_ft: float = 0.0) -> TrimResult:
     rho = float(ac.atmosphere.density(h_ft))
     kind = spec.describe()
     if batch.n_solutions[0] == 0:
-        raise explain_no_trim(ac, spec, h_ft, batch.best_point[0], batch.best_residual[0])
+        raise explain_no_trim(ac, spec, h_ft, batch.best_point[0], batch.best_residual[0],
+                              bool(batch.reverse_thrust[0]))
     chosen = np.array([batch.alpha_rad[0], *(_unknown_values(spec, batch))])
     solution = _point(ac, spec, chosen, ac.x_cm, rho)
     others = tuple(_point(ac, spec, u, ac.x_cm, rho) for u in batch.others[0])

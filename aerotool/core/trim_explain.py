@@ -16,7 +16,7 @@ DEG = 180.0 / math.pi
 
 
 def explain_no_trim(ac: Aircraft, spec: TrimSpec, h_ft: float, closest: NDArray,
-                    residual: NDArray) -> NoSolutionError:
+                    residual: NDArray, reverse_thrust: bool = False) -> NoSolutionError:
     """A :class:`NoSolutionError` whose message says why there is no equilibrium.
 
     Checks, in order: the pitching moment cannot vanish with the fixed elevator (cg at
@@ -28,6 +28,13 @@ def explain_no_trim(ac: Aircraft, spec: TrimSpec, h_ft: float, closest: NDArray,
 
     fixed = spec.fixed
     lo, hi = ALPHA_DOMAIN_RAD
+    if reverse_thrust:
+        th = float(closest[1 + spec.unknowns.index("throttle")])
+        return NoSolutionError(
+            f"no {spec.describe()} trim with the engine on: the equilibrium needs a throttle of {th:.4g} "
+            f"{ac.propulsion.throttle_unit} (reverse thrust) at alpha = {closest[0] * DEG:.2f} deg, i.e. the "
+            "aircraft would accelerate even gliding; fly a shallower path or slower"
+        )
     closest_text = _closest(spec, closest, residual)
     thrust_moment_free = fixed.get("throttle") == 0.0 or ac.propulsion.thrust_moment_arm_ft == 0.0
     if "elevator" in fixed and thrust_moment_free:
@@ -50,6 +57,10 @@ def explain_no_trim(ac: Aircraft, spec: TrimSpec, h_ft: float, closest: NDArray,
         speeds = np.geomspace(20.0, 2000.0, 200)
         req = _required_throttle(ac, spec, speeds, h_ft)
         if np.isfinite(req).any():
+            i = int(np.nanargmin(req))
+            # refine around the coarse minimum of the required-throttle curve
+            speeds = np.linspace(speeds[max(i - 1, 0)], speeds[min(i + 1, speeds.size - 1)], 201)
+            req = _required_throttle(ac, spec, speeds, h_ft)
             i = int(np.nanargmin(req))
             unit = ac.propulsion.throttle_unit
             flight = "level flight" if fixed["gamma"] == 0 else f"a {fixed['gamma'] * DEG:.2f} deg flight path"

@@ -1,0 +1,198 @@
+"""Trim against closed forms, hand solutions and the independently written equations (4.17)."""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from scipy.optimize import brentq, minimize_scalar
+
+from aerotool.core.errors import NoSolutionError
+from aerotool.core.trim import solve_batch, trim
+from aerotool.core.trim_spec import TrimSpec
+
+RHO = 2.377e-3
+DEG = math.pi / 180
+
+
+def test_glide_matches_closed_form(cessna):
+    """Gliding with el = 0 (exercise 18 (a)): 4.18 and the glide relations of 4.3.3."""
+    r = trim(cessna, TrimSpec.from_options(glide=True, elevator_rad=0.0))
+    a = cessna.aero
+    alpha_e = -a.CM0 / a.CM_alpha                       # CM0 + CM_alpha alpha = 0 at x = 0
+    CL = a.CL0 + a.CL_alpha * alpha_e
+    CD = a.CD_min + a.k * CL**2
+    gamma_e = math.atan(-CD / CL)                        # tan gamma = -CD/CL
+    V_e = math.sqrt(-2 * cessna.weight_lb * math.sin(gamma_e) / (RHO * cessna.wing_area_ft2 * CD))
+    p = r.solution
+    assert p.alpha_rad == pytest.approx(alpha_e, abs=1e-12)
+    assert p.gamma_rad == pytest.approx(gamma_e, abs=1e-12)
+    assert p.V_ft_s == pytest.approx(V_e, rel=1e-12)
+    assert p.theta_rad == pytest.approx(alpha_e + gamma_e, abs=1e-12)
+    assert p.thrust_lb == 0.0
+    assert r.other_solutions == ()
+
+
+def _cessna_level_by_hand(ac, P_hp):
+    """Level flight, eps = e_T = 0, x = 0 (4.3.3): for a given V, lift L = W - T sin(alpha) and
+    CM = 0 are linear in (alpha, el) once alpha in T sin(alpha) is known (fixed point);
+    the along-path balance T cos(alpha) = D then fixes V (fast branch bracketed by hand)."""
+    a = ac.aero
+    W, S = ac.weight_lb, ac.wing_area_ft2
+    M = np.array([[a.CL_alpha, a.CL_elevator], [a.CM_alpha, a.CM_elevator]])
+
+    def state(V):
+        T = ac.propulsion.efficiency * 550 * P_hp / V
+        qS = 0.5 * RHO * V**2 * S
+        alpha = 0.0
+        for _ in range(60):
+            CL = (W - T * math.sin(alpha)) / qS
+            alpha, el = np.linalg.solve(M, [CL - a.CL0, -a.CM0])
+        D = qS * (a.CD_min + a.k * CL**2)
+        return alpha, el, T * math.cos(alpha) - D
+
+    V = brentq(lambda V: state(V)[2], 120.0, 400.0, xtol=1e-13)
+    alpha, el, _ = state(V)
+    return V, alpha, el
+
+
+def test_level_flight_cessna_by_hand(cessna):
+    """Exercise 18 (b): level flight at 100 hp."""
+    V, alpha, el = _cessna_level_by_hand(cessna, 100.0)
+    p = trim(cessna, TrimSpec.from_options(throttle=100.0)).solution
+    assert p.V_ft_s == pytest.approx(V, rel=1e-10)
+    assert p.alpha_rad == pytest.approx(alpha, abs=1e-11)
+    assert p.elevator_rad == pytest.approx(el, abs=1e-11)
+    assert p.gamma_rad == 0.0
+
+
+def test_transport_two_level_solutions_and_residuals(transport, steady_equations):
+    """Exercise 19 (a): x = -0.25 cbar, throttle 0.3 and 0.2; thrust moment e_T T enters."""
+    ac = transport.with_cm(-0.25)
+    for th in (0.3, 0.2):
+        r = trim(ac, TrimSpec.from_options(throttle=th))
+        points = [r.solution, *r.other_solutions]
+        assert len(points) == 2, "a fast and a slow level-flight speed exist for a given throttle"
+        assert r.solution.alpha_rad < r.other_solutions[0].alpha_rad
+        assert any("equilibria exist" in w for w in r.warnings)
+        for p in points:
+            res = steady_equations(ac, p.V_ft_s, p.alpha_rad, p.gamma_rad, p.elevator_rad, p.throttle)
+            assert max(abs(v) for v in res) < 1e-9
+            assert p.gamma_rad == 0.0 and p.throttle == th
+
+
+def test_exact_moment_and_climb_residuals(transport, steady_equations):
+    ac = transport.with_cm(-0.1, 0.05)
+    r = trim(ac, TrimSpec.from_options(speed_ft_s=400.0, gamma_rad=3 * DEG, exact_moment=True))
+    p = r.solution
+    assert max(abs(v) for v in steady_equations(ac, p.V_ft_s, p.alpha_rad, p.gamma_rad, p.elevator_rad,
+                                                 p.throttle, exact=True)) < 1e-9
+    # the approximate transfer gives a (slightly) different elevator: the option is used
+    q = trim(ac, TrimSpec.from_options(speed_ft_s=400.0, gamma_rad=3 * DEG)).solution
+    assert abs(q.elevator_rad - p.elevator_rad) > 1e-6
+
+
+def test_too_little_power_is_explained(cessna):
+    """20 hp cannot hold level flight; the message gives the minimum power needed."""
+    a = cessna.aero
+    W, S = cessna.weight_lb, cessna.wing_area_ft2
+    M = np.array([[a.CL_alpha, a.CL_elevator], [a.CM_alpha, a.CM_elevator]])
+
+    def power_hp(V):
+        # level flight at V: L + T sin(alpha) = W, CM = 0, T cos(alpha) = D, by fixed point
+        qS = 0.5 * RHO * V**2 * S
+        T, alpha = 0.0, 0.0
+        for _ in range(100):
+            CL = (W - T * math.sin(alpha)) / qS
+            alpha, _ = np.linalg.solve(M, [CL - a.CL0, -a.CM0])
+            T = qS * (a.CD_min + a.k * CL**2) / math.cos(alpha)
+        return T * V / (cessna.propulsion.efficiency * 550)
+
+    p_min = minimize_scalar(power_hp, bounds=(60, 300), method="bounded", options={"xatol": 1e-6}).fun
+    with pytest.raises(NoSolutionError) as info:
+        trim(cessna, TrimSpec.from_options(throttle=20.0))
+    message = str(info.value)
+    found = float(re.search(r"at least ([0-9.]+) hp", message).group(1))
+    assert found == pytest.approx(p_min, rel=1e-3)
+    assert "residuals" in message
+
+
+def test_glide_at_neutral_point_is_explained(cessna):
+    ac = cessna.with_cm(cessna.aero.CM_alpha / cessna.aero.CL_alpha)
+    with pytest.raises(NoSolutionError, match="neutral point"):
+        trim(ac, TrimSpec.from_options(glide=True))
+
+
+def test_warnings_beyond_limits_and_unstable(cessna):
+    ac = cessna.with_cm(-0.2)                                  # behind x_np = -0.139
+    r = trim(ac, TrimSpec.from_options(speed_ft_s=80.0))      # slow: high alpha
+    text = " ".join(r.warnings)
+    assert "behind the neutral point" in text
+    assert r.solution.alpha_rad > 16 * DEG and "outside the aircraft's limits" in text
+
+
+def test_descent_needing_reverse_thrust_is_explained(cessna, steady_equations):
+    """Steeper than the glide at that speed: equilibrium only with negative thrust."""
+    with pytest.raises(NoSolutionError, match="reverse thrust") as info:
+        trim(cessna, TrimSpec.from_options(speed_ft_s=250.0, gamma_rad=-8 * DEG))
+    th = float(re.search(r"throttle of (-[0-9.e+-]+) hp", str(info.value)).group(1))
+    # the thrust that speed and path need, by fixed point on (4.17) with x = 0, e_T = 0
+    a = cessna.aero
+    W, V, gamma = cessna.weight_lb, 250.0, -8 * DEG
+    qS = 0.5 * RHO * V**2 * cessna.wing_area_ft2
+    M = np.array([[a.CL_alpha, a.CL_elevator], [a.CM_alpha, a.CM_elevator]])
+    T, alpha = 0.0, 0.0
+    for _ in range(100):
+        CL = (W * math.cos(gamma) - T * math.sin(alpha)) / qS
+        alpha, _ = np.linalg.solve(M, [CL - a.CL0, -a.CM0])
+        T = (qS * (a.CD_min + a.k * CL**2) + W * math.sin(gamma)) / math.cos(alpha)
+    assert T < 0
+    assert th == pytest.approx(T * V / (0.7 * 550), rel=1e-3)
+
+
+def test_spec_resolution():
+    assert TrimSpec.from_options(throttle=100.0).unknowns == ("V", "elevator")
+    assert TrimSpec.from_options(glide=True).fixed == {"elevator": 0.0, "throttle": 0.0}
+    assert TrimSpec.from_options(speed_ft_s=200.0).unknowns == ("elevator", "throttle")
+    assert TrimSpec.from_options(elevator_rad=0.0, throttle=50.0).unknowns == ("V", "gamma")
+    from aerotool.core.errors import InputError
+
+    with pytest.raises(InputError):
+        TrimSpec.from_options(gamma_rad=0.1)
+    with pytest.raises(InputError):
+        TrimSpec.from_options(speed_ft_s=100.0, elevator_rad=0.0, throttle=1.0)
+    with pytest.raises(InputError):
+        TrimSpec.from_options(glide=True, throttle=1.0)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(which=st.sampled_from(["cessna", "transport"]), v_frac=st.floats(0.0, 1.0), gamma_deg=st.floats(-2.0, 4.0),
+       x_cm=st.floats(-0.1, 0.25))
+def test_random_feasible_trims_round_trip(cessna, transport, steady_equations, which, v_frac, gamma_deg, x_cm):
+    """Random speed and path angle -> trim; then fix the throttle found and recover the speed."""
+    ac = (cessna if which == "cessna" else transport).with_cm(x_cm)
+    V = (130.0 + 170.0 * v_frac) if which == "cessna" else (300.0 + 300.0 * v_frac)
+    gamma = gamma_deg * DEG
+    r = trim(ac, TrimSpec.from_options(speed_ft_s=V, gamma_rad=gamma))
+    p = r.solution
+    assert max(abs(v) for v in steady_equations(ac, V, p.alpha_rad, gamma, p.elevator_rad, p.throttle)) < 1e-9
+    back = trim(ac, TrimSpec.from_options(throttle=p.throttle, gamma_rad=gamma))
+    speeds = [q.V_ft_s for q in (back.solution, *back.other_solutions)]
+    assert min(abs(s - V) for s in speeds) < 1e-7 * V
+    for q in (back.solution, *back.other_solutions):
+        assert max(abs(v) for v in steady_equations(ac, q.V_ft_s, q.alpha_rad, gamma, q.elevator_rad,
+                                                     q.throttle)) < 1e-9
+
+
+def test_batch_equals_single_trims(transport):
+    xs = np.array([-0.3, -0.25, 0.0, 0.1])
+    spec = TrimSpec.from_options(throttle=0.25)
+    batch = solve_batch(transport, spec, x_cm=xs)
+    for i, x in enumerate(xs):
+        p = trim(transport.with_cm(x), spec).solution
+        assert batch.V_ft_s[i] == pytest.approx(p.V_ft_s, rel=1e-12)
+        assert batch.elevator_rad[i] == pytest.approx(p.elevator_rad, abs=1e-12)
