@@ -39,7 +39,8 @@ RESIDUAL_TOL = 1e-9
 then a few more Newton steps take the residual down to rounding (~1e-10 lb)."""
 MAX_ITER = 60
 GUESS_SWEEPS = 4
-BISECTIONS = 10
+SUBDIVISIONS = 12
+REFINEMENTS = 2
 POLISH_STEPS = 3
 
 
@@ -235,20 +236,23 @@ def _starts(ac: Aircraft, spec: TrimSpec, fixed: dict[str, NDArray], rho: float,
         first = np.sort(pos, axis=1)[:, :per_condition]
         has = first < m
         j = np.minimum(first, m - 2)
-        # refine each bracket by bisection on the reduced residual (cheap, all at once)
+        # refine each bracket on a finer grid inside it (twice), all brackets in one call
         a0 = ALPHA_GRID_RAD[j]
-        a1 = ALPHA_GRID_RAD[j + 1]
+        width = ALPHA_GRID_RAD[1] - ALPHA_GRID_RAD[0]
         r0 = np.take_along_axis(red, j, axis=1)
-        for _ in range(BISECTIONS):
-            mid = 0.5 * (a0 + a1)
+        frac = np.linspace(0.0, 1.0, SUBDIVISIONS + 1)
+        for _ in range(REFINEMENTS):
+            sub = a0[..., None] + width * frac
             with np.errstate(all="ignore"):
-                _, rm = _guess(ac, spec, mid, fixed, rho, x_cm, branch)
-            left = np.sign(rm) == np.sign(r0)
-            a0 = np.where(left, mid, a0)
-            r0 = np.where(left, rm, r0)
-            a1 = np.where(left, a1, mid)
+                _, rs = _guess(ac, spec, sub.reshape(n, -1), fixed, rho, x_cm, branch)
+            rs = rs.reshape(sub.shape)
+            flip = np.sign(rs[..., 1:]) != np.sign(r0[..., None])
+            k = np.where(flip.any(axis=-1), np.argmax(flip, axis=-1), 0)
+            a0 = np.take_along_axis(sub, k[..., None], axis=-1)[..., 0]
+            r0 = np.take_along_axis(rs, k[..., None], axis=-1)[..., 0]
+            width = width / SUBDIVISIONS
         with np.errstate(all="ignore"):
-            sc, _ = _guess(ac, spec, 0.5 * (a0 + a1), fixed, rho, x_cm, branch)
+            sc, _ = _guess(ac, spec, a0 + 0.5 * width, fixed, rho, x_cm, branch)
         sc = np.where(has[..., None], sc, np.nan)
         # a pair of roots closer than the grid spacing shows no sign change, only a dip of
         # |reduced| towards zero: start from both neighbours of such a local minimum
@@ -511,6 +515,12 @@ def _warnings(ac: Aircraft, p: TrimPoint, margin: float) -> list[str]:
     if lim.throttle is not None and not lim.throttle[0] - 1e-9 <= p.throttle <= lim.throttle[1] + 1e-9:
         out.append(f"throttle = {p.throttle:.4g} is outside the aircraft's limits "
                    f"[{lim.throttle[0]:g}, {lim.throttle[1]:g}] {ac.propulsion.throttle_unit}")
+    if abs(p.gamma_rad) > 30 * DEG:
+        out.append(f"gamma = {p.gamma_rad * d:.1f} deg: a steep {'climb' if p.gamma_rad > 0 else 'dive'}, "
+                   "far from the conditions the aerodynamic data describe")
+    if p.V_ft_s > 0.8 * 1116.4:
+        out.append(f"V = {p.V_ft_s:.0f} ft/s is above Mach 0.8 at sea level: the incompressible "
+                   "aerodynamic model does not hold there")
     if p.CL < 0:
         out.append(f"CL = {p.CL:.4f} is negative: this equilibrium flies with negative lift")
     if margin < -1e-12:

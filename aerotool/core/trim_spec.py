@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 from aerotool.core.errors import InputError
 
@@ -67,13 +68,13 @@ class TrimSpec:
             )
         return cls(speed_ft_s, gamma_rad, elevator_rad, throttle, exact_moment)
 
-    @property
+    @cached_property
     def fixed(self) -> dict[str, float]:
         """The fixed variables and their values."""
         values = {"V": self.V_ft_s, "gamma": self.gamma_rad, "elevator": self.elevator_rad, "throttle": self.throttle}
         return {k: v for k, v in values.items() if v is not None}
 
-    @property
+    @cached_property
     def unknowns(self) -> tuple[str, str]:
         """The two variables solved for besides alpha, in :data:`VARIABLES` order."""
         free = tuple(k for k in VARIABLES if k not in self.fixed)

@@ -11,9 +11,13 @@ if TYPE_CHECKING:
 
 def stdout_console() -> Console:
     """A rich console on stdout (rich imported only when a table is drawn)."""
+    import os
+
     from rich.console import Console
 
-    return Console(file=sys.stdout, highlight=False, soft_wrap=False)
+    # piped output has no terminal width: use a wide one rather than rich's 80 columns
+    width = None if sys.stdout.isatty() or "COLUMNS" in os.environ else 160
+    return Console(file=sys.stdout, highlight=False, soft_wrap=False, width=width)
 
 
 def error(message: str, label: str = "error") -> None:
