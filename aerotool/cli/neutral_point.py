@@ -30,8 +30,8 @@ def neutral_point(
     xs = np.array([ac.x_cm]) if x_cm is None else parsing.values("--x-cm", x_cm)
     result = neutral_point_report(ac, xs, parsing.angle_rad("--elevator", elevator))
     if json:
-        from aerotool.output.records import neutral_point_record
         from aerotool.output.files import emit_json
+        from aerotool.output.records import neutral_point_record
 
         emit_json(neutral_point_record(result))
     else:

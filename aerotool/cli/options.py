@@ -54,10 +54,13 @@ XcmRangeOpt = Annotated[
 ]
 XcmOpt = Annotated[
     Optional[str],
-    typer.Option("--x-cm", metavar="X", help="Mass-centre position, fraction of cbar, + forward of R (default: the file's)."),
+    typer.Option(
+        "--x-cm", metavar="X", help="Mass-centre position, fraction of cbar, + forward of R (default: the file's)."
+    ),
 ]
 ZcmOpt = Annotated[
-    Optional[str], typer.Option("--z-cm", metavar="Z", help="Mass centre below R, fraction of cbar (default: the file's).")
+    Optional[str],
+    typer.Option("--z-cm", metavar="Z", help="Mass centre below R, fraction of cbar (default: the file's)."),
 ]
 MomentOpt = Annotated[
     Moment,
@@ -72,7 +75,9 @@ ElevatorZeroOpt = Annotated[
 ]
 AltitudeOpt = Annotated[
     Optional[str],
-    typer.Option("--altitude", metavar="H", help="Fly in the ISA atmosphere at this height (ft unless a unit is given)."),
+    typer.Option(
+        "--altitude", metavar="H", help="Fly in the ISA atmosphere at this height (ft unless a unit is given)."
+    ),
 ]
 DensityOpt = Annotated[
     Optional[str],

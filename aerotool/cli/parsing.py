@@ -52,7 +52,7 @@ def values(option: str, text: str, dimension: u.Dimension = u.DIMENSIONLESS, def
         start, stop, step = (quantity(option, p, dimension, default_unit) for p in parts)
         if step == 0 or (stop - start) / step < 0:
             raise InputError(f"{option}: STEP must be non-zero and go from START towards STOP, got {text!r}")
-        count = int(math.floor((stop - start) / step + 1e-9)) + 1
+        count = math.floor((stop - start) / step + 1e-9) + 1
         if count > MAX_RANGE_POINTS:
             raise InputError(f"{option}: {count} points is more than {MAX_RANGE_POINTS}; use a larger STEP")
         # round away the float residue of start + i*step (0.1*3 -> 0.30000000000000004)

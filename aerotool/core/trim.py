@@ -159,10 +159,12 @@ def _guess(ac: Aircraft, spec: TrimSpec, alpha: NDArray, fixed: dict[str, NDArra
            x_cm: NDArray, branch: float = 1.0) -> tuple[NDArray, NDArray]:
     """Unknowns that satisfy two of the three equations approximately at each alpha.
 
-    Uses the simplified relations of 4.3.3: CM(alpha, el) = 0 with the approximate
-    transfer for the elevator, L = W cos(gamma) for the speed, T = D + W sin(gamma) for
-    the throttle (or for gamma when the throttle is fixed). The equation left over is
-    returned as the reduced residual: its sign changes along alpha bracket the trims.
+    A few fixed-point sweeps in which each unknown satisfies "its" equation of (4.17)
+    with the others held: the elevator the moment (approximate transfer 3.20 plus e_T T),
+    the speed the normal force, the throttle (or gamma when the throttle is fixed) the
+    along-path force; with V and elevator fixed, gamma comes from the normal force. The
+    equation left over is the reduced residual: its sign changes along alpha bracket
+    the trims.
     `branch` (+1 or -1) picks climb or descent where gamma comes from cos(gamma).
 
     Returns
@@ -192,7 +194,8 @@ def _guess(ac: Aircraft, spec: TrimSpec, alpha: NDArray, fixed: dict[str, NDArra
         qS = 0.5 * rho * V**2 * S
         if "elevator" not in fixed:  # CM about the cm (3.20) + e_T T = 0, linear in el
             denom = a.CM_elevator - a.CL_elevator * x_cm
-            num = a.CM0 + a.CM_alpha * alpha - (a.CL0 + a.CL_alpha * alpha) * x_cm + p.thrust_moment_arm_ft * T / (qS * c)
+            thrust_cm = p.thrust_moment_arm_ft * T / (qS * c)
+            num = a.CM0 + a.CM_alpha * alpha - (a.CL0 + a.CL_alpha * alpha) * x_cm + thrust_cm
             el = -num / np.where(np.abs(denom) > 1e-12, denom, np.nan)
         CL = ae.lift_coefficient(a, alpha, el)
         CD = ae.drag_coefficient(a, CL)

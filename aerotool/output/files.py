@@ -78,7 +78,7 @@ def csv_text(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
     return buf.getvalue()
 
 
-def write_csv(path: Path, header: Sequence[str], columns: Sequence[Sequence[Any]]) -> None:
+def write_csv(path: Path, header: Sequence[str], columns: Sequence[Any]) -> None:
     """Write columns (equal length) as CSV, atomically."""
     rows = zip(*columns)
     write_atomic(path, csv_text(header, rows).encode())
