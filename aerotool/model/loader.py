@@ -95,16 +95,24 @@ def apply_override(tree: Raw, assignment: str) -> None:
     key_path, sep, value = assignment.partition("=")
     if not sep or not key_path.strip() or not value.strip():
         raise AircraftFileError("--set", f"expected KEY=VALUE such as aero.CM_alphadot=-22, got {assignment!r}")
-    parts = key_path.strip().split(".")
+    parts = [p.strip() for p in key_path.strip().split(".")]
+    if not all(parts):
+        raise AircraftFileError("--set", f"expected KEY.PATH=VALUE such as aero.CM_alphadot=-22, got {assignment!r}")
     node = tree
+    level: dict = SCHEMA
     for depth, part in enumerate(parts[:-1]):
+        path = ".".join(parts[: depth + 1])
+        _check_known(Raw({}, None, source), level, part, path)
+        sub = level[part]
+        if not isinstance(sub, dict):
+            raise _fail(source, f"is a value, not a section (set it with --set {path}=VALUE)", path)
         assert isinstance(node.value, dict)
         if part not in node.value:
-            _check_known(Raw({}, None, source), SCHEMA if depth == 0 else {}, part, ".".join(parts[: depth + 1]))
             node.value[part] = Raw({}, None, source)
         node = node.value[part]
         if not isinstance(node.value, dict):
-            raise _fail(source, "is not a section", ".".join(parts[: depth + 1]))
+            raise _fail(source, "is not a section in the file", path)
+        level = sub
     text = value.strip()
     if text.startswith("["):
         items = [s.strip() for s in text.strip("[]").split(",")]

@@ -1,0 +1,113 @@
+"""``aerotool neutral-point`` end to end (exercises 14 (f)-(g), 16 (h)-(i), 17 (d)-(e)).
+
+Expected numbers are the notes' formulas on the notes' data: x_np = CM_alpha/CL_alpha
+(3.25), CM_np = CM0 - CL0 x_np (3.20 at x_np), static margin = x_cm - x_np (3.28).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+from typer.testing import CliRunner, Result
+
+from aerotool.cli.app import app
+
+CONTRACT = {"aircraft", "x_np", "CM_np", "x_cm", "static_margin"}
+X_NP = {"cessna182": -0.613 / 4.41, "transport": -0.022 / 0.085}
+CM_NP = {"cessna182": 0.04 - 0.307 * X_NP["cessna182"], "transport": 0.05 - 0.2 * X_NP["transport"]}
+
+
+def run(*args: str) -> Result:
+    return CliRunner(env={"COLUMNS": "200"}).invoke(app, ["neutral-point", *args])
+
+
+def json_object(result: Result) -> dict:
+    """stdout is exactly one JSON object (json.loads rejects anything after it)."""
+    assert result.exit_code == 0, result.stderr
+    obj = json.loads(result.stdout)
+    assert isinstance(obj, dict)
+    return obj
+
+
+@pytest.mark.parametrize("name", ["cessna182", "transport"])
+def test_json_contract(name: str) -> None:
+    result = run(name, "--json")
+    obj = json_object(result)
+    assert CONTRACT <= set(obj)
+    assert result.stderr == ""
+    assert obj["x_np"] == pytest.approx(X_NP[name], rel=1e-12)
+    assert obj["CM_np"] == pytest.approx(CM_NP[name], rel=1e-12)
+    assert obj["x_cm"] == 0.0  # the file's mass centre
+    assert obj["static_margin"] == pytest.approx(0.0 - X_NP[name], rel=1e-12)
+    assert obj["verdict"] == "stable"
+
+
+def test_notes_values_to_four_decimals() -> None:
+    """The numbers the notes quote in exercises 14 and 16."""
+    assert round(json_object(run("cessna182", "--json"))["x_np"], 4) == -0.1390
+    assert round(json_object(run("transport", "--json"))["x_np"], 4) == -0.2588
+
+
+def test_several_x_cm_and_verdicts() -> None:
+    xs = [0.25, 0.0, -0.2588, -0.5]
+    obj = json_object(run("transport", "--x-cm", ",".join(map(str, xs)), "--json"))
+    assert obj["x_cm"] == pytest.approx(xs)
+    assert obj["static_margin"] == pytest.approx([x - X_NP["transport"] for x in xs], rel=1e-12, abs=1e-15)
+    assert obj["verdict"] == ["stable", "stable", "neutral", "unstable"]
+    # CM_alpha at the cm = -CL_alpha (x_cm - x_np) (3.28), per rad
+    cla = 0.085 * 180 / math.pi
+    assert obj["CM_alpha_cm_per_rad"] == pytest.approx(
+        [-cla * (x - X_NP["transport"]) for x in xs], rel=1e-12, abs=1e-12
+    )
+
+
+def test_x_cm_range() -> None:
+    obj = json_object(run("cessna182", "--x-cm", "-0.3:0.3:0.1", "--json"))
+    assert obj["x_cm"] == pytest.approx([-0.3, -0.2, -0.1, 0.0, 0.1, 0.2, 0.3], abs=1e-12)
+    assert obj["verdict"] == ["unstable"] * 2 + ["stable"] * 5  # x_np = -0.139
+
+
+def test_elevator_changes_cm_np_not_x_np() -> None:
+    """CM_np at el: CM0 + CMel el - (CL0 + CLel el) x_np; 5 deg and 0.0872665 rad agree."""
+    el = 5 * math.pi / 180
+    x_np = X_NP["cessna182"]
+    expected = 0.04 - 1.122 * el - (0.307 + 0.43 * el) * x_np
+    for value in ("5", "5deg", f"{el}rad"):
+        obj = json_object(run("cessna182", "--elevator", value, "--json"))
+        assert obj["CM_np"] == pytest.approx(expected, rel=1e-9)
+        assert obj["x_np"] == pytest.approx(x_np, rel=1e-12)
+        assert obj["elevator_deg"] == pytest.approx(5.0, rel=1e-9)
+
+
+def test_terminal_table() -> None:
+    result = run("cessna182", "--x-cm", "0.25,-0.25")
+    assert result.exit_code == 0, result.stderr
+    out = result.stdout
+    assert "Cessna 182" in out
+    assert "x_np" in out and "-0.139" in out
+    assert "stable" in out and "unstable" in out
+    assert result.stderr == ""
+
+
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["--x-cm", "abc"], ("--x-cm", "'abc'")),
+        (["--x-cm", "1:2"], ("--x-cm", "START:STOP:STEP")),
+        (["--x-cm", "0.1,,0.2"], ("--x-cm", "comma-separated")),
+        (["--elevator", "3parsecs"], ("--elevator", "unknown unit 'parsecs'", "an angle")),
+        (["--elevator", "2 ft"], ("--elevator", "not an angle")),
+        (["--elevator", "inf"], ("--elevator", "finite")),
+    ],
+)
+def test_bad_option_values(args: list[str], words: tuple[str, ...]) -> None:
+    for json_flag in ([], ["--json"]):
+        result = run("cessna182", *args, *json_flag)
+        assert result.exit_code == 2
+        assert result.stdout == ""
+        assert result.stderr.count("\n") == 1 and result.stderr.startswith("aerotool: error: ")
+        assert "Traceback" not in result.stderr
+        for word in words:
+            assert word in result.stderr, (word, result.stderr)
