@@ -78,3 +78,7 @@ def validate(files: list[str] = typer.Argument(..., metavar="FILE...", help="Air
             info(f"{f}: valid ({ac.name})")
     if bad:
         raise typer.Exit(2)
+
+
+command_group = app
+"""This module is a command group: the app mounts it whole as ``aerotool aircraft``."""

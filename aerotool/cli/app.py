@@ -1,7 +1,13 @@
-"""The ``aerotool`` command: registers the subcommands and is the one error boundary."""
+"""The ``aerotool`` command: finds the subcommands lazily and is the one error boundary.
+
+Each subcommand lives in its own module with a ``register(app)`` function; only the
+module of the command being run is imported, which keeps start-up lean.
+"""
 
 from __future__ import annotations
 
+import importlib
+import sys
 from typing import Any
 
 import typer
@@ -11,9 +17,52 @@ from aerotool import __version__
 from aerotool.core.errors import AerotoolError
 from aerotool.output.console import error
 
+COMMANDS: dict[str, str] = {
+    "aircraft": "aerotool.cli.aircraft",
+    "neutral-point": "aerotool.cli.neutral_point",
+    "coeffs": "aerotool.cli.coeffs",
+    "trim": "aerotool.cli.trim",
+    "sweep-cm": "aerotool.cli.sweep_cm",
+    "simulate": "aerotool.cli.simulate",
+    "linearize": "aerotool.cli.linearize",
+    "matrix": "aerotool.cli.matrix",
+}
+"""Subcommand name -> module defining ``register(app)``, in the order help lists them."""
+
+
+def _load_command(name: str) -> Any:
+    module = importlib.import_module(COMMANDS[name])
+    group = getattr(module, "command_group", None)
+    if group is not None:
+        command = typer.main.get_command(group)
+    else:
+        sub = typer.Typer(add_completion=False, pretty_exceptions_enable=False)
+        module.register(sub)
+        command = typer.main.get_command(sub)
+    command.name = name
+    return command
+
 
 class _Boundary(TyperGroup):
-    """Catches every :class:`AerotoolError` once: one line on stderr, its exit code."""
+    """Lazy subcommands; catches every :class:`AerotoolError` and usage error once.
+
+    An aerotool error becomes one line on stderr and its exit code (1 or 2); a
+    command-line usage error (unknown option, missing argument) one line and exit 2.
+    """
+
+    def list_commands(self, ctx: Any) -> list[str]:
+        return list(COMMANDS)
+
+    def get_command(self, ctx: Any, cmd_name: str) -> Any:
+        if cmd_name not in COMMANDS:
+            import difflib
+
+            from typer._click.exceptions import UsageError
+
+            close = difflib.get_close_matches(cmd_name, list(COMMANDS), n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else f"; commands: {', '.join(COMMANDS)}"
+            raise UsageError(f"no such command {cmd_name!r}{hint}", ctx)
+        return _load_command(cmd_name)
 
     def invoke(self, ctx: Any) -> Any:
         try:
@@ -21,6 +70,33 @@ class _Boundary(TyperGroup):
         except AerotoolError as exc:
             error(str(exc), exc.label)
             raise typer.Exit(exc.exit_code) from None
+
+    def main(self, *args: Any, **kwargs: Any) -> Any:
+        from typer._click.exceptions import NoArgsIsHelpError, UsageError
+
+        standalone = kwargs.pop("standalone_mode", True)
+        try:
+            rv = super().main(*args, standalone_mode=False, **kwargs)
+        except NoArgsIsHelpError as exc:
+            exc.show()  # no arguments at all: the help text, as usual
+            if not standalone:
+                raise
+            sys.exit(exc.exit_code)
+        except UsageError as exc:
+            hint = f" (see '{exc.ctx.command_path} --help')" if exc.ctx is not None else ""
+            error(f"{exc.format_message()}{hint}")
+            if not standalone:
+                raise
+            sys.exit(2)
+        except KeyboardInterrupt:
+            error("interrupted")
+            if not standalone:
+                raise
+            sys.exit(130)
+        # without standalone mode, click returns an Exit's code instead of exiting
+        if standalone:
+            sys.exit(rv if isinstance(rv, int) else 0)
+        return rv
 
 
 app = typer.Typer(
@@ -46,25 +122,6 @@ def _root(
     version: bool = typer.Option(False, "--version", callback=_version, is_eager=True, help="Show the version."),
 ) -> None:
     """Longitudinal flight dynamics from the shell."""
-
-
-def _register() -> None:
-    from aerotool.cli import aircraft, coeffs, neutral_point
-
-    app.add_typer(aircraft.app, name="aircraft")
-    app.command("coeffs")(coeffs.coeffs)
-    app.command("neutral-point")(neutral_point.neutral_point)
-    for name in ("trim", "sweep_cm", "simulate", "linearize", "matrix"):
-        try:
-            module = __import__(f"aerotool.cli.{name}", fromlist=["register"])
-        except ModuleNotFoundError as exc:
-            if exc.name != f"aerotool.cli.{name}":
-                raise
-            continue
-        module.register(app)
-
-
-_register()
 
 
 def main() -> None:

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+import typer
+
 from aerotool.cli import common, options, parsing
 from aerotool.core.curves import coefficient_table
 from aerotool.model import units as u
@@ -40,15 +42,21 @@ def coeffs(
     xs = np.array([ac.x_cm]) if x_cm is None else parsing.values("--x-cm", x_cm)
     z = ac.z_cm if z_cm is None else parsing.number("--z-cm", z_cm)
     result = coefficient_table(ac, alphas, xs, z, parsing.angle_rad("--elevator", elevator))
+    # draw first, write after: a failure while plotting leaves no CSV behind
+    png_bytes = None
+    if png is not None:
+        from aerotool.output.coeffs_figure import render_coefficient_sheet
+
+        png_bytes = render_coefficient_sheet(result)
     if csv is not None:
         from aerotool.output.files import write_csv
         from aerotool.output.records import coefficient_columns
 
         write_csv(csv, *coefficient_columns(result))
-    if png is not None:
-        from aerotool.output.coeffs_figure import save_coefficient_sheet
+    if png is not None and png_bytes is not None:
+        from aerotool.output.files import write_atomic
 
-        save_coefficient_sheet(result, png)
+        write_atomic(png, png_bytes)
     if json:
         from aerotool.output.files import emit_json
         from aerotool.output.records import coefficient_record
@@ -58,3 +66,8 @@ def coeffs(
         from aerotool.output.tables import coefficient_tables
 
         coefficient_tables(result)
+
+
+def register(app: typer.Typer) -> None:
+    """Add the command to the app."""
+    app.command("coeffs")(coeffs)

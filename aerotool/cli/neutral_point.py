@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+import typer
+
 from aerotool.cli import common, options, parsing
 from aerotool.core.curves import neutral_point_report
 
@@ -38,3 +40,8 @@ def neutral_point(
         from aerotool.output.tables import neutral_point_table
 
         neutral_point_table(result)
+
+
+def register(app: typer.Typer) -> None:
+    """Add the command to the app."""
+    app.command("neutral-point")(neutral_point)

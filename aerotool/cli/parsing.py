@@ -55,12 +55,21 @@ def values(option: str, text: str, dimension: u.Dimension = u.DIMENSIONLESS, def
         count = math.floor((stop - start) / step + 1e-9) + 1
         if count > MAX_RANGE_POINTS:
             raise InputError(f"{option}: {count} points is more than {MAX_RANGE_POINTS}; use a larger STEP")
+        # build the range in the unit the user wrote, where the numbers are round, and
         # round away the float residue of start + i*step (0.1*3 -> 0.30000000000000004)
-        return np.round(start + step * np.arange(count), 12)
+        factor = start / _number(parts[0]) if _number(parts[0]) not in (0.0, None) else (
+            step / _number(parts[2]) if _number(parts[2]) else 1.0)
+        return np.round((start + step * np.arange(count)) / factor, 10) * factor
     items = [p for p in text.split(",")]
     if not text or any(not p.strip() for p in items):
         raise InputError(f"{option}: expected a comma-separated list such as 0.25,0,-0.2588, got {text!r}")
     return np.array([quantity(option, p, dimension, default_unit) for p in items])
+
+
+def _number(text: str) -> float | None:
+    """The bare number at the start of a quantity text (``"-5deg"`` -> -5.0)."""
+    m = u.NUMBER_RE.match(text.strip())
+    return float(m.group(0)) if m else None
 
 
 def assignments(option: str, text: str) -> dict[str, str]:

@@ -60,12 +60,15 @@ def sweep_cm(
         warn(f"no trim at {missing} of {xs.size} x_cm points: {result.no_trim_reason}")
     if (result.static_margin <= 0).any():
         warn(f"x_cm at or behind the neutral point ({result.x_np:.4f} cbar) give statically unstable trims")
+    png_bytes = sweep_view.render_sweep_figure(result) if png is not None else None  # draw before writing
     if csv is not None:
         from aerotool.output.files import write_csv
 
         write_csv(csv, *sweep_view.sweep_columns(result))
-    if png is not None:
-        sweep_view.save_sweep_figure(result, png)
+    if png is not None and png_bytes is not None:
+        from aerotool.output.files import write_atomic
+
+        write_atomic(png, png_bytes)
     if json:
         from aerotool.output.files import emit_json
 

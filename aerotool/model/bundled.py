@@ -35,4 +35,8 @@ def resolve_aircraft(ref: str, read: Callable[[Path, str], str]) -> tuple[str, s
     names = bundled_names()
     if ref in names:
         return read(bundled_path(ref), f"{ref} (bundled)"), f"{ref} (bundled)"
-    raise AircraftFileError(ref, f"no such file, nor a bundled aircraft (bundled: {', '.join(names)})")
+    import difflib
+
+    close = difflib.get_close_matches(ref, names, n=1)
+    hint = f"; did you mean {close[0]!r}?" if close else ""
+    raise AircraftFileError(ref, f"no such file, nor a bundled aircraft (bundled: {', '.join(names)}){hint}")

@@ -103,6 +103,7 @@ _BASE: dict[str, tuple[float, Dimension]] = {
 }
 
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+NUMBER_RE = re.compile(_NUMBER)
 _VALUE_RE = re.compile(rf"^\s*({_NUMBER})\s*(.*?)\s*$")
 _TERM_RE = re.compile(r"^([A-Za-z]+)(?:\^([-+]?\d+))?$")
 # YAML's and Python's spellings of infinity and not-a-number, with or without a unit after.

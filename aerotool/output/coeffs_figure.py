@@ -85,7 +85,12 @@ def _style(ax: Any, title: str, xlabel: str, ylabel: str) -> None:
 
 
 def save_coefficient_sheet(table: CoefficientTable, path: Path) -> None:
-    """Render the coefficient sheet of `table` as a PNG at `path`, written atomically.
+    """Render the sheet (see :func:`render_coefficient_sheet`) and write it atomically."""
+    write_atomic(path, render_coefficient_sheet(table))
+
+
+def render_coefficient_sheet(table: CoefficientTable) -> bytes:
+    """The coefficient sheet of `table` as PNG bytes.
 
     Panels (3 x 3): CL vs alpha (3.13/3.31); drag polar CD vs CL (3.14); CL/CD vs alpha;
     CX and CZ vs alpha (3.12); exact CM (3.17/3.18) and approximate CM (3.20) vs alpha for
@@ -183,4 +188,4 @@ def save_coefficient_sheet(table: CoefficientTable, path: Path) -> None:
                  fontsize=13)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", metadata={"Software": "aerotool"})
-    write_atomic(path, buf.getvalue())
+    return buf.getvalue()

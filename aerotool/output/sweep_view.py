@@ -74,7 +74,12 @@ def sweep_table(s: CmSweep, most_rows: int = 21) -> None:
 
 
 def save_sweep_figure(s: CmSweep, path: Path) -> None:
-    """alpha_e, CL, CD and CL/CD against x_cm, the neutral point marked, no-trim gaps left empty."""
+    """Render the sweep sheet (:func:`render_sweep_figure`) and write it atomically."""
+    write_atomic(path, render_sweep_figure(s))
+
+
+def render_sweep_figure(s: CmSweep) -> bytes:
+    """alpha_e, CL, CD and CL/CD against x_cm as PNG bytes; neutral point marked, no-trim gaps empty."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -107,4 +112,4 @@ def save_sweep_figure(s: CmSweep, path: Path) -> None:
     fig.suptitle(f"{s.aircraft}: cg sweep, {what}{gaps}", fontsize=13)
     buf = io.BytesIO()
     fig.savefig(buf, format="png")
-    write_atomic(path, buf.getvalue())
+    return buf.getvalue()
