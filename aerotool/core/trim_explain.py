@@ -53,6 +53,16 @@ def explain_no_trim(ac: Aircraft, spec: TrimSpec, h_ft: float, closest: NDArray,
                           f"for alpha in [{lo * DEG:g}, {hi * DEG:g}] deg (closest: CM = {float(cm[i]):.4f} at "
                           f"alpha = {alphas[i] * DEG:.1f} deg); move the cg or the elevator")
             return NoSolutionError(f"no {spec.describe()} trim: {reason}")
+        roots = np.nonzero(np.sign(cm[:-1]) != np.sign(cm[1:]))[0]
+        step = alphas[1] - alphas[0]
+        alpha_roots = alphas[roots] - cm[roots] * step / (cm[roots + 1] - cm[roots])
+        CL = ae.lift_coefficient(ac.aero, alpha_roots, el)
+        if fixed.get("throttle") == 0.0 and (CL <= 0).all():
+            return NoSolutionError(
+                f"no {spec.describe()} trim: with elevator {el * DEG:.2f} deg the moment balances at alpha = "
+                f"{alpha_roots[0] * DEG:.2f} deg (4.18), where CL = {float(CL[0]):.4f} is not positive: there is no "
+                "lift to glide on; use less nose-down (positive) elevator"
+            )
     if "throttle" in fixed and "gamma" in fixed and fixed["throttle"] > 0:
         speeds = np.geomspace(20.0, 2000.0, 200)
         req = _required_throttle(ac, spec, speeds, h_ft)

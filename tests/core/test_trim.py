@@ -127,6 +127,16 @@ def test_glide_at_neutral_point_is_explained(cessna):
         trim(ac, TrimSpec.from_options(glide=True))
 
 
+def test_glide_with_no_lift_is_explained(cessna):
+    """el = +5 deg: CM = 0 at alpha = (CM0 + CM_el el)/-CM_alpha, where CL < 0 (4.18)."""
+    a = cessna.aero
+    el = 5 * DEG
+    alpha = -(a.CM0 + a.CM_elevator * el) / a.CM_alpha
+    assert a.CL0 + a.CL_alpha * alpha + a.CL_elevator * el < 0
+    with pytest.raises(NoSolutionError, match="no lift to glide on"):
+        trim(cessna, TrimSpec.from_options(glide=True, elevator_rad=el))
+
+
 def test_warnings_beyond_limits_and_unstable(cessna):
     ac = cessna.with_cm(-0.2)                                  # behind x_np = -0.139
     r = trim(ac, TrimSpec.from_options(speed_ft_s=80.0))      # slow: high alpha
