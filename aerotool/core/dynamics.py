@@ -3,18 +3,21 @@
 Free flight: the equations (4.16) in the states V, alpha, theta, q with the navigation
 equations (4.15) for range p and height h. The alpha-dot lift term of (4.8) makes the
 alpha equation implicit; it is linear in alpha-dot and is solved exactly here.
-Every function broadcasts over leading array axes and is complex-step safe.
+Every array function broadcasts over leading array axes and is complex-step safe;
+:func:`scalar_state_derivative` is the integrator's float-only fast path of the same equations.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from aerotool.core import aero as ae
-from aerotool.core.aircraft import Aircraft
+from aerotool.core.aircraft import HP_FT_LB_S, Aircraft
 
 STATE_NAMES = ("V", "alpha", "theta", "q", "p", "h")
 """Order of the free-flight state vector: ft/s, rad, rad, rad/s, ft, ft."""
@@ -194,15 +197,22 @@ def pivot_derivative(
     V_ft_s: float,
     rho_slug_ft3: float,
     elevator_rad: float = 0.0,
+    x_cm: ArrayLike | None = None,
 ) -> NDArray:
     """The pivoted weathercock (3.36): J alpha'' = qbar S cbar^2/(2V) CM_alphadot alpha' + qbar S cbar CM(alpha).
 
     Parameters
     ----------
     state : array_like, shape (..., 2)
-        alpha (rad) and alpha' (rad/s); `ac.x_cm` is the pivot O's position.
+        alpha (rad) and alpha' (rad/s).
     V_ft_s, rho_slug_ft3 : float
         The fixed wind speed and density.
+    elevator_rad : float
+        Fixed elevator deflection.
+    x_cm : array_like, optional
+        Position(s) of the pivot O from R (fractions of cbar, + forward), broadcast
+        against the leading axes of `state`; default ``ac.x_cm``. One array call
+        integrates several pivots together.
 
     Notes
     -----
@@ -211,7 +221,80 @@ def pivot_derivative(
     """
     x = np.asarray(state)
     alpha, rate = x[..., 0], x[..., 1]
+    where = ac.x_cm if x_cm is None else np.asarray(x_cm)
     qbar_S = 0.5 * rho_slug_ft3 * V_ft_s**2 * ac.wing_area_ft2
-    CM = ae.moment_coefficient(ac.aero, alpha, elevator_rad, ac.x_cm, exact=False)
+    CM = ae.moment_coefficient(ac.aero, alpha, elevator_rad, where, exact=False)
     moment = qbar_S * ac.chord_ft * CM + qbar_S * ac.chord_ft**2 / (2.0 * V_ft_s) * ac.aero.CM_alphadot * rate
     return np.stack([rate, moment / ac.pitch_inertia_slug_ft2], axis=-1)
+
+
+ScalarDerivative = Callable[[float, float, float, float, float, float, float], tuple[float, ...]]
+"""f(V, alpha, theta, q, h, elevator, throttle) -> (V', alpha', theta', q', p', h')."""
+
+
+def scalar_state_derivative(ac: Aircraft, exact_moment: bool = False) -> ScalarDerivative:
+    """A fast scalar version of :func:`state_derivative` for the integrator.
+
+    The integrator evaluates the derivative one state at a time; numpy's per-call cost
+    dominates there, so this closure does the same arithmetic (4.7-4.10, 4.15, 4.16 with
+    alpha' solved from its implicit equation) on Python floats with :mod:`math`, with the
+    aircraft's constants bound once. It agrees with :func:`state_derivative` to rounding.
+
+    Parameters
+    ----------
+    ac : Aircraft
+    exact_moment : bool
+        Exact moment transfer (3.17) instead of (4.6).
+
+    Returns
+    -------
+    callable
+        ``f(V_ft_s, alpha_rad, theta_rad, q_rad_s, h_ft, elevator_rad, throttle)`` returning
+        the six derivatives in :data:`STATE_NAMES` order. The range p does not enter.
+    """
+    a = ac.aero
+    m = ac.mass_slug
+    W = ac.weight_lb
+    S = ac.wing_area_ft2
+    c = ac.chord_ft
+    J = ac.pitch_inertia_slug_ft2
+    x = ac.x_cm
+    z = ac.z_cm
+    prop = ac.propulsion
+    eps = prop.thrust_angle_rad
+    e_T = prop.thrust_moment_arm_ft
+    power = prop.model == "power"
+    k_power = prop.efficiency * HP_FT_LB_S
+    T0, TV = prop.static_thrust_lb, prop.thrust_slope_lb_s_ft
+    CL0, CLa, CLe, CLad, CLq = a.CL0, a.CL_alpha, a.CL_elevator, a.CL_alphadot, a.CL_q
+    CM0, CMa, CMe, CMad, CMq = a.CM0, a.CM_alpha, a.CM_elevator, a.CM_alphadot, a.CM_q
+    CDm, kk, CLdm = a.CD_min, a.k, a.CL_at_CD_min
+    constant = ac.atmosphere.model == "constant"
+    rho_c = ac.atmosphere.density_slug_ft3
+    density = ac.atmosphere.density
+    sin, cos = math.sin, math.cos
+
+    def f(V: float, alpha: float, theta: float, q: float, h: float, el: float, th: float) -> tuple[float, ...]:
+        rho = rho_c if constant else float(density(h))
+        qS = 0.5 * rho * V * V * S
+        scale = c / (2.0 * V)
+        CLs = CL0 + CLa * alpha + CLe * el
+        CD = CDm + kk * (CLs - CLdm) ** 2
+        gamma = theta - alpha
+        T = k_power * th / V if power else th * (T0 + TV * V)
+        s_t, c_t = sin(alpha - eps), cos(alpha - eps)
+        alphadot = (-qS * (CLs + scale * CLq * q) + W * cos(gamma) - T * s_t + m * V * q) / (
+            m * V + qS * scale * CLad
+        )
+        CL = CLs + scale * (CLad * alphadot + CLq * q)
+        CM = CM0 + CMa * alpha + CMe * el + scale * (CMad * alphadot + CMq * q)
+        if exact_moment:
+            sa, ca = sin(alpha), cos(alpha)
+            CM += (-CL * ca - CD * sa) * x - (CL * sa - CD * ca) * z
+        else:
+            CM -= CL * x
+        Vdot = (-qS * CD - W * sin(gamma) + T * c_t) / m
+        qdot = (qS * c * CM + e_T * T) / J
+        return Vdot, alphadot, q, qdot, V * cos(gamma), V * sin(gamma)
+
+    return f

@@ -1,0 +1,336 @@
+"""Rendering simulations: CSV columns, the JSON summary and the terminal tables.
+
+The key names are the machine-readable contract (design section 5): units in the names
+(``_deg``, ``_ft_s``, ``_ft``, ``_deg_s``, ``_lb``, ``_s``), coefficients bare.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from aerotool.core.inputs import Signal
+from aerotool.core.simulate import Event, PivotRun, Trajectory
+from aerotool.output.records import x_label
+from aerotool.output.tables import fmt, print_tables, table
+from aerotool.output.trim_view import trim_record
+
+DEG = 180.0 / math.pi
+
+FLIGHT_COLUMNS = ("t_s", "V_ft_s", "alpha_deg", "theta_deg", "q_deg_s", "gamma_deg", "p_ft", "h_ft",
+                  "elevator_deg", "throttle", "thrust_lb", "CL", "CD")
+"""``simulate --csv`` header, in this order."""
+
+_LABELS = {
+    "V_ft_s": "airspeed V [ft/s]",
+    "alpha_deg": "alpha [deg]",
+    "theta_deg": "pitch theta [deg]",
+    "q_deg_s": "pitch rate q [deg/s]",
+    "gamma_deg": "path angle gamma [deg]",
+    "p_ft": "range p [ft]",
+    "h_ft": "height h [ft]",
+    "elevator_deg": "elevator [deg]",
+    "thrust_lb": "thrust T [lb]",
+    "CL": "CL (dynamic)",
+    "CD": "CD",
+}
+
+
+def flight_columns(tr: Trajectory) -> tuple[list[str], list[NDArray]]:
+    """Header and columns of ``simulate --csv``: one row per sample (and the stopping event)."""
+    cols = [tr.t_s, tr.V_ft_s, tr.alpha_rad * DEG, tr.theta_rad * DEG, tr.q_rad_s * DEG, tr.gamma_rad * DEG,
+            tr.p_ft, tr.h_ft, tr.elevator_rad * DEG, tr.throttle, tr.thrust_lb, tr.CL, tr.CD]
+    return list(FLIGHT_COLUMNS), cols
+
+
+def _row(tr: Trajectory, i: int) -> dict[str, float]:
+    header, cols = flight_columns(tr)
+    return {k: float(c[i]) for k, c in zip(header, cols, strict=True)}
+
+
+def _state_record(state: tuple[float, ...]) -> dict[str, float]:
+    V, alpha, theta, q, p, h = state
+    return {"V_ft_s": V, "alpha_deg": alpha * DEG, "theta_deg": theta * DEG, "q_deg_s": q * DEG,
+            "gamma_deg": (theta - alpha) * DEG, "p_ft": p, "h_ft": h}
+
+
+def throttle_text(value: float, unit: str) -> str:
+    """A throttle value with its unit: ``100 hp`` or ``0.3``."""
+    return f"{value:.4g} hp" if unit == "hp" else f"{value:.4g}"
+
+
+def signal_text(control: str, s: Signal, throttle_unit: str) -> str:
+    """Plain words for one input, e.g. ``elevator doublet ±1 deg at 2 s, 1 s each half``."""
+    amp = f"{s.amplitude * DEG:+.4g} deg" if control == "elevator" else (
+        f"{s.amplitude:+.4g} hp" if throttle_unit == "hp" else f"{s.amplitude:+.4g}")
+    if s.kind == "step":
+        return f"{control} step {amp} at {s.start_s:g} s"
+    if s.kind == "pulse":
+        return f"{control} pulse {amp} at {s.start_s:g} s for {s.width_s:g} s"
+    return f"{control} doublet {amp} then opposite, at {s.start_s:g} s, {s.width_s:g} s each half"
+
+
+def input_texts(tr: Trajectory) -> list[str]:
+    """Every control input of the run in plain words."""
+    out = [signal_text("elevator", s, tr.throttle_unit) for s in tr.inputs.elevator]
+    out += [signal_text("throttle", s, tr.throttle_unit) for s in tr.inputs.throttle]
+    sched = tr.inputs.schedule
+    if sched is not None:
+        gives = [n for n, c in (("elevator", sched.elevator_rad), ("throttle", sched.throttle)) if c is not None]
+        out.append(f"schedule {sched.source} ({' and '.join(gives)}, {sched.t_s.size} rows, "
+                   "linear interpolation, end values held)")
+    return out
+
+
+def condition_text(tr: Trajectory) -> str:
+    """Where the run starts, in words: ``level flight trim at throttle 100 hp`` or the state."""
+    if tr.trim is not None:
+        fixed = tr.trim.spec.fixed
+        parts = []
+        for name in ("V", "gamma", "elevator", "throttle"):
+            if name in fixed:
+                v = fixed[name]
+                parts.append({"V": f"V {v:.4g} ft/s", "gamma": f"gamma {v * DEG:.4g} deg",
+                              "elevator": f"elevator {v * DEG:.4g} deg",
+                              "throttle": f"throttle {throttle_text(v, tr.throttle_unit)}"}[name])
+        text = f"{tr.trim.kind} trim ({', '.join(parts)})"
+        if np.any(tr.initial_state - _trim_state(tr) != 0):
+            text += " + perturbation"
+        return text
+    y = tr.initial_state
+    return (f"V = {y[0]:.4g} ft/s, alpha = {y[1] * DEG:.4g} deg, theta = {y[2] * DEG:.4g} deg, h = {y[5]:.5g} ft "
+            f"(elevator {tr.elevator0_rad * DEG:.4g} deg, throttle {throttle_text(tr.throttle0, tr.throttle_unit)})")
+
+
+def _trim_state(tr: Trajectory) -> NDArray:
+    assert tr.trim is not None
+    p = tr.trim.solution
+    return np.array([p.V_ft_s, p.alpha_rad, p.theta_rad, 0.0, 0.0, tr.initial_state[5]])
+
+
+def _perturbation(tr: Trajectory) -> dict[str, float]:
+    if tr.trim is None:
+        return {}
+    d = tr.initial_state - _trim_state(tr)
+    keys = ("V_ft_s", "alpha_deg", "theta_deg", "q_deg_s", "p_ft", "h_ft")
+    scale = (1.0, DEG, DEG, DEG, 1.0, 1.0)
+    return {k: float(v * s) for k, v, s in zip(keys, d, scale, strict=True) if v != 0}
+
+
+def event_record(e: Event) -> dict[str, Any]:
+    """One event with its state under unit-carrying keys."""
+    out: dict[str, Any] = {"kind": e.kind, "t_s": e.t_s, "left_model": e.left_model, "message": e.message}
+    if e.x_cm is not None:
+        out["x_cm"] = e.x_cm
+        out["state"] = {"alpha_deg": e.state[0] * DEG, "rate_deg_s": e.state[1] * DEG}
+    else:
+        out["state"] = _state_record(e.state)
+    return out
+
+
+def _inputs_record(tr: Trajectory) -> list[dict[str, Any]]:
+    out: list[dict[str, Any]] = []
+    for control, signals in (("elevator", tr.inputs.elevator), ("throttle", tr.inputs.throttle)):
+        for s in signals:
+            rec: dict[str, Any] = {"control": control, "kind": s.kind}
+            if control == "elevator":
+                rec["amplitude_deg"] = s.amplitude * DEG
+            else:
+                rec["amplitude"] = s.amplitude
+            rec["start_s"] = s.start_s
+            if s.kind != "step":
+                rec["width_s"] = s.width_s
+            out.append(rec)
+    return out
+
+
+def flight_record(tr: Trajectory) -> dict[str, Any]:
+    """``simulate --json``: one summary object (the time series is in ``--csv``)."""
+    header, cols = flight_columns(tr)
+    stats = {k: c for k, c in zip(header, cols, strict=True) if k != "t_s"}
+    sched = tr.inputs.schedule
+    stop = tr.stopped
+    return {
+        "aircraft": tr.aircraft,
+        "start": tr.start,
+        "condition": condition_text(tr),
+        "trim": None if tr.trim is None else trim_record(tr.trim),
+        "perturbation": _perturbation(tr),
+        "x_cm": tr.x_cm,
+        "z_cm": tr.z_cm,
+        "static_margin": tr.static_margin,
+        "moment": "exact" if tr.exact_moment else "approx",
+        "atmosphere": tr.atmosphere,
+        "throttle_unit": tr.throttle_unit,
+        "inputs": _inputs_record(tr),
+        "schedule": None if sched is None else {"source": sched.source, "rows": int(sched.t_s.size)},
+        "duration_s": tr.duration_s,
+        "dt_s": tr.dt_s,
+        "t_end_s": float(tr.t_s[-1]),
+        "completed": stop is None,
+        "stopped_by": None if stop is None else stop.kind,
+        "left_model": bool(stop is not None and stop.left_model),
+        "events": [event_record(e) for e in tr.events],
+        "initial": _row(tr, 0),
+        "final": _row(tr, -1),
+        "min": {k: float(np.min(c)) for k, c in stats.items()},
+        "max": {k: float(np.max(c)) for k, c in stats.items()},
+        "samples": int(tr.t_s.size),
+        "integrator": {"method": tr.method, "rtol": tr.rtol, "evaluations": tr.n_evaluations},
+        "warnings": list(tr.warnings),
+    }
+
+
+def flight_tables(tr: Trajectory) -> None:
+    """Initial and final state, min and max of every quantity, inputs and events."""
+    header, cols = flight_columns(tr)
+    unit = "hp" if tr.throttle_unit == "hp" else "0..1"
+    labels = dict(_LABELS, throttle=f"throttle [{unit}]")
+    digits = {"V_ft_s": 5, "p_ft": 5, "h_ft": 5, "thrust_lb": 5}
+    rows = []
+    for k, c in zip(header, cols, strict=True):
+        if k == "t_s":
+            continue
+        d = digits.get(k, 4)
+        rows.append([labels[k], fmt(float(c[0]), d), fmt(float(c[-1]), d), fmt(float(np.min(c)), d),
+                     fmt(float(np.max(c)), d)])
+    stop = tr.stopped
+    end = "completed" if stop is None else f"stopped: {stop.kind}"
+    moment = "exact" if tr.exact_moment else "approximate"
+    caption = (f"t = 0 .. {fmt(float(tr.t_s[-1]), 6)} s ({end}), {tr.t_s.size} samples every {tr.dt_s:g} s; "
+               f"x_cm = {fmt(tr.x_cm)} cbar, static margin {fmt(tr.static_margin)} cbar; {moment} moment; "
+               f"{'ISA (density follows h)' if tr.atmosphere == 'isa' else 'constant density'}; "
+               f"{tr.method} rtol {tr.rtol:g}, {tr.n_evaluations} evaluations")
+    out = [table(f"{tr.aircraft}: simulation from {condition_text(tr)}",
+                 ["quantity", "initial", "final", "min", "max"], rows, caption=caption)]
+    texts = input_texts(tr)
+    if texts:
+        out.append(_left(table("control inputs", ["input"], [[t] for t in texts]), 0))
+    rows = [[e.kind, fmt(e.t_s, 6), e.message] for e in tr.events] or [
+        ["none", "—", f"no ground contact in 0 .. {tr.duration_s:g} s; the state stayed in the model"]]
+    out.append(_left(table("events", ["event", "t [s]", "what happened"], rows), 0, 2))
+    print_tables(*out)
+
+
+def _left(t: Any, *columns: int) -> Any:
+    """Left-justify text columns of a table."""
+    for i in columns:
+        t.columns[i].justify = "left"
+    return t
+
+
+# --------------------------------------------------------------------------- pivot
+
+def pivot_columns(r: PivotRun) -> tuple[list[str], list[NDArray]]:
+    """Header and columns of ``simulate --pivot --csv``: t_s, then alpha_deg@x=X per pivot."""
+    header = ["t_s"] + [f"alpha_deg@x={x_label(float(x))}" for x in r.x_cm]
+    return header, [r.t_s] + [r.alpha_rad[i] * DEG for i in range(r.x_cm.size)]
+
+
+def _finite_or_none(v: float) -> float | None:
+    return float(v) if math.isfinite(float(v)) else None
+
+
+def pivot_record(r: PivotRun) -> dict[str, Any]:
+    """``simulate --pivot --json``: the conditions and one entry per pivot position."""
+    cases = []
+    for i, x in enumerate(r.x_cm):
+        alive = np.isfinite(r.alpha_rad[i])
+        last = int(np.nonzero(alive)[0][-1]) if alive.any() else 0
+        cases.append({
+            "x_cm": float(x),
+            "verdict": r.verdict[i],
+            "alpha_e_deg": _finite_or_none(r.alpha_e_rad[i] * DEG),
+            "CM_alpha_O_per_rad": float(r.CM_alpha_O[i]),
+            "static_margin": float(x - r.x_ac),
+            "predicted": {"wn_rad_s": _finite_or_none(r.wn_rad_s[i]), "zeta": _finite_or_none(r.zeta[i]),
+                          "period_s": _finite_or_none(r.period_s[i]),
+                          "growth_1_s": _finite_or_none(r.growth_1_s[i])},
+            "measured": {"period_s": _finite_or_none(r.measured_period_s[i]),
+                         "zeta": _finite_or_none(r.measured_zeta[i])},
+            "stopped_t_s": _finite_or_none(r.stop_t_s[i]),
+            "last_t_s": float(r.t_s[last]),
+            "last_alpha_deg": _finite_or_none(r.alpha_rad[i, last] * DEG),
+        })
+    return {
+        "aircraft": r.aircraft,
+        "mode": "pivot",
+        "V_ft_s": r.V_ft_s,
+        "density_slug_ft3": r.rho_slug_ft3,
+        "elevator_deg": r.elevator_rad * DEG,
+        "alpha0_deg": r.alpha0_rad * DEG,
+        "rate0_deg_s": r.rate0_rad_s * DEG,
+        "CM_alphadot_per_rad": r.CM_alphadot,
+        "J_slug_ft2": r.J_slug_ft2,
+        "x_ac": r.x_ac,
+        "duration_s": r.duration_s,
+        "dt_s": r.dt_s,
+        "cases": cases,
+        "events": [event_record(e) for e in r.events],
+        "integrator": {"evaluations": r.n_evaluations},
+    }
+
+
+def pivot_tables(r: PivotRun) -> None:
+    """Per pivot: alpha_e, stiffness, verdict; then period and damping, simulated and linear."""
+    rows = []
+    for i, x in enumerate(r.x_cm):
+        stopped = r.stop_t_s[i]
+        rows.append([
+            fmt(float(x)),
+            fmt(float(r.alpha_e_rad[i] * DEG)) if math.isfinite(r.alpha_e_rad[i]) else "none",
+            fmt(float(r.CM_alpha_O[i])),
+            fmt(float(x - r.x_ac)),
+            r.verdict[i],
+            fmt(float(stopped), 4) if math.isfinite(stopped) else "—",
+        ])
+    title = (f"{r.aircraft} pivoted about O (3.36): V = {r.V_ft_s:.4g} ft/s, CM_alphadot = {r.CM_alphadot:.4g} /rad, "
+             f"alpha0 = {r.alpha0_rad * DEG:.4g} deg")
+    caption = (f"x = pivot O, + forward of R; aerodynamic centre x_ac = {r.x_ac:.4f} cbar. O ahead of it "
+               "oscillates about alpha_e (CM(alpha_e) = 0), behind it diverges, at it is neutral (no restoring "
+               f"moment: alpha drifts). J = {r.J_slug_ft2:.4g} slug*ft^2, density {r.rho_slug_ft3:.5g} slug/ft^3, "
+               f"t = 0 .. {r.duration_s:g} s.")
+    out = [_left(table(title, ["x\n[cbar]", "alpha_e\n[deg]", "CMa_O\n[1/rad]", "x - x_ac\n[cbar]", "verdict",
+                                "|alpha| = 90\ndeg at [s]"], rows, caption=caption), 4)]
+    osc = [i for i, v in enumerate(r.verdict) if v == "oscillates"]
+    if osc:
+        out.append(table(
+            "the oscillations: simulated (from the extrema of alpha) and linear prediction",
+            ["x\n[cbar]", "period [s]\nsimulated", "period [s]\nlinear", "zeta\nsimulated", "zeta\nlinear",
+             "wn [rad/s]\nlinear"],
+            [[fmt(float(r.x_cm[i])), fmt(float(r.measured_period_s[i]), 5), fmt(float(r.period_s[i]), 5),
+              fmt(float(r.measured_zeta[i])), fmt(float(r.zeta[i])), fmt(float(r.wn_rad_s[i]))] for i in osc]))
+    print_tables(*out)
+
+
+class ProgressLine:
+    """Progress of a long run on stderr, for a terminal only; silent for short runs.
+
+    Call it with the fraction done (the core's progress callback). Nothing is drawn until
+    `delay_s` of wall time has passed, so quick runs print nothing.
+    """
+
+    def __init__(self, label: str = "simulating", delay_s: float = 0.5) -> None:
+        import time
+
+        self._clock = time.monotonic
+        self._start = self._clock()
+        self._label = label
+        self._delay_s = delay_s
+        self._shown = -1
+
+    def __call__(self, fraction: float) -> None:
+        import sys
+
+        percent = int(100 * min(max(fraction, 0.0), 1.0))
+        if self._shown < 0 and (percent >= 100 or self._clock() - self._start < self._delay_s):
+            return
+        if percent == self._shown:
+            return
+        self._shown = percent
+        end = "\n" if percent >= 100 else ""
+        sys.stderr.write(f"\raerotool: {self._label} {percent:3d}%{end}")
+        sys.stderr.flush()

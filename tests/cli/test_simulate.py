@@ -1,0 +1,305 @@
+"""``aerotool simulate`` end to end through typer's CliRunner: files, JSON, exit codes, messages.
+
+Expected values come from other commands (``trim --json``), from the input files the test
+writes itself, or from the flight equations (gamma = theta - alpha, p = V t in level flight).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import re
+import shlex
+import struct
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner, Result
+
+import aerotool.core.simulate as sim
+from aerotool.cli.app import app
+
+DOC = Path(__file__).resolve().parents[2] / "docs" / "exercises-simulate.md"
+FLIGHT_HEADER = ["t_s", "V_ft_s", "alpha_deg", "theta_deg", "q_deg_s", "gamma_deg", "p_ft", "h_ft",
+                 "elevator_deg", "throttle", "thrust_lb", "CL", "CD"]
+
+
+def run(*args: str) -> Result:
+    return CliRunner().invoke(app, list(args))
+
+
+def ok(result: Result) -> Result:
+    assert result.exit_code == 0, (result.exit_code, result.stdout, result.stderr, result.exception)
+    return result
+
+
+def read_csv(path: Path) -> tuple[list[str], np.ndarray]:
+    with path.open(newline="") as fh:
+        rows = list(csv.reader(fh))
+    data = np.array([[float(v) if v != "" else np.nan for v in r] for r in rows[1:]])
+    return rows[0], data
+
+
+def trim_json(*args: str) -> dict:
+    return json.loads(ok(run("trim", *args, "--json")).stdout)
+
+
+def png_size(path: Path) -> tuple[int, int]:
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    assert data[12:16] == b"IHDR"
+    assert data.rstrip(b"\x00").endswith(b"IEND\xaeB`\x82")
+    width, height = struct.unpack(">II", data[16:24])
+    return width, height
+
+
+@pytest.fixture(autouse=True)
+def _in_tmp(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+
+
+# --------------------------------------------------------------------------- free flight outputs
+
+
+def test_csv_header_and_contents_from_a_level_trim(tmp_path: Path) -> None:
+    ok(run("simulate", "cessna182", "--throttle", "100", "--duration", "20", "--dt", "0.5", "--csv", "out.csv"))
+    header, data = read_csv(tmp_path / "out.csv")
+    assert header == FLIGHT_HEADER
+    col = {name: data[:, i] for i, name in enumerate(header)}
+    assert col["t_s"] == pytest.approx(np.arange(41) * 0.5)
+    t = trim_json("cessna182", "--throttle", "100")
+    first = {k: float(v[0]) for k, v in col.items()}
+    for key in ("V_ft_s", "alpha_deg", "theta_deg", "gamma_deg", "elevator_deg", "throttle", "thrust_lb", "CL", "CD"):
+        assert first[key] == pytest.approx(t[key], rel=1e-9, abs=1e-12), key
+    assert col["gamma_deg"] == pytest.approx(col["theta_deg"] - col["alpha_deg"], abs=1e-12)
+    assert col["p_ft"] == pytest.approx(t["V_ft_s"] * col["t_s"], rel=1e-9, abs=1e-9)  # level: p = V t
+    assert col["h_ft"] == pytest.approx(5000.0, abs=1e-6)  # the default starting height
+
+
+def test_json_is_one_object_with_the_summary() -> None:
+    result = ok(run("simulate", "cessna182", "--glide", "--elevator", "0", "--perturb", "alpha=2",
+                    "--duration", "60", "--json"))
+    text = result.stdout
+    obj = json.loads(text)  # the whole of stdout is one JSON document
+    assert isinstance(obj, dict) and text.strip().startswith("{") and text.strip().endswith("}")
+    t = trim_json("cessna182", "--glide", "--elevator", "0")
+    assert obj["initial"]["V_ft_s"] == pytest.approx(t["V_ft_s"])
+    assert obj["initial"]["alpha_deg"] == pytest.approx(t["alpha_deg"] + 2.0)
+    assert obj["initial"]["theta_deg"] == pytest.approx(t["theta_deg"])  # alpha alone: theta kept
+    assert obj["perturbation"] == {"alpha_deg": pytest.approx(2.0)}
+    assert obj["completed"] is True and obj["events"] == [] and obj["t_end_s"] == 60.0
+    for key in FLIGHT_HEADER[1:]:
+        assert obj["min"][key] <= obj["final"][key] <= obj["max"][key], key
+    assert obj["max"]["alpha_deg"] == pytest.approx(t["alpha_deg"] + 2.0)
+
+
+def test_explicit_initial_state_and_controls() -> None:
+    obj = json.loads(ok(run("simulate", "cessna182", "--initial", "V=90kt,alpha=2,gamma=-1,h=3000ft",
+                            "--throttle", "50", "--elevator", "0.01rad", "--duration", "5", "--json")).stdout)
+    first = obj["initial"]
+    assert first["V_ft_s"] == pytest.approx(90 * 1852 / 0.3048 / 3600)
+    assert first["alpha_deg"] == pytest.approx(2.0)
+    assert first["theta_deg"] == pytest.approx(1.0)  # theta = alpha + gamma
+    assert first["h_ft"] == 3000.0
+    assert first["elevator_deg"] == pytest.approx(math.degrees(0.01))
+    assert first["throttle"] == 50.0
+    assert obj["start"] == "state" and obj["trim"] is None
+
+
+def test_png_directory_is_created_and_both_plots_are_valid(tmp_path: Path) -> None:
+    ok(run("simulate", "cessna182", "--throttle", "100", "--elevator-input", "doublet:1deg@2s,1s",
+           "--duration", "30", "--png", "figs/flight"))
+    for name in ("time_histories.png", "trajectory.png"):
+        w, h = png_size(tmp_path / "figs" / "flight" / name)
+        assert w >= 800 and h >= 400
+
+
+def test_pivot_png_csv_json_and_table(tmp_path: Path) -> None:
+    args = ["simulate", "transport", "--pivot", "--speed", "400", "--x-cm", "0.25,0,-0.2588,-0.5",
+            "--set", "aero.CM_alphadot=-22"]
+    table = ok(run(*args, "--png", "p.png", "--csv", "p.csv")).stdout
+    for word in ("oscillates", "diverges", "neutral"):
+        assert word in table
+    assert png_size(tmp_path / "p.png")[0] >= 800
+    header, data = read_csv(tmp_path / "p.csv")
+    assert header == ["t_s", "alpha_deg@x=0.25", "alpha_deg@x=0", "alpha_deg@x=-0.2588", "alpha_deg@x=-0.5"]
+    assert data[0, 1:] == pytest.approx(5.0)  # the default alpha0
+    assert data[-1, 0] == 20.0 and np.all(np.isfinite(data[:, 1:3]))
+    assert np.isnan(data[-1, 4]) and np.nanmax(np.abs(data[:, 4])) <= 90.0  # stopped at 90 deg
+    obj = json.loads(ok(run(*args, "--json")).stdout)
+    assert [c["verdict"] for c in obj["cases"]] == ["oscillates", "oscillates", "neutral", "diverges"]
+    assert obj["CM_alphadot_per_rad"] == -22.0
+    # the --set override really reaches the dynamics: the file's -6 /rad damps much less
+    plain = json.loads(ok(run("simulate", "transport", "--pivot", "--speed", "400", "--x-cm", "0.25",
+                              "--json")).stdout)
+    ratio = obj["cases"][0]["measured"]["zeta"] / plain["cases"][0]["measured"]["zeta"]
+    assert ratio == pytest.approx(22.0 / 6.0, rel=1e-6)
+
+
+def test_pivot_directory_png(tmp_path: Path) -> None:
+    ok(run("simulate", "transport", "--pivot", "--speed", "400", "--x-cm", "0", "--png", "out"))
+    assert png_size(tmp_path / "out" / "pivot.png")[0] > 0
+
+
+def test_schedule_file_drives_the_controls(tmp_path: Path) -> None:
+    (tmp_path / "s.csv").write_text("# a ramp and a jump\nt, elevator_deg, throttle\n0, 1.6, 100\n"
+                                    "4, 1.6, 100\n6, 0.6, 140\n6, 2.0, 140\n10, 2.0, 100\n")
+    ok(run("simulate", "cessna182", "--throttle", "100", "--schedule", "s.csv", "--duration", "12",
+           "--dt", "0.25", "--csv", "o.csv"))
+    header, data = read_csv(tmp_path / "o.csv")
+    t, el, th = data[:, 0], data[:, header.index("elevator_deg")], data[:, header.index("throttle")]
+    before = t < 6.0
+    assert el[before] == pytest.approx(np.interp(t[before], [0, 4, 6], [1.6, 1.6, 0.6]))
+    after = t >= 6.0
+    assert el[after] == pytest.approx(np.interp(t[after], [6, 10], [2.0, 2.0]))
+    assert th == pytest.approx(np.interp(t, [0, 4, 6, 10], [100, 100, 140, 100]))
+
+
+def test_inputs_add_up_on_the_trim_value(tmp_path: Path) -> None:
+    ok(run("simulate", "cessna182", "--throttle", "100", "--elevator-input", "step:1deg@2s",
+           "--elevator-input", "pulse:-0.5deg@3s,1s", "--throttle-input", "step:10hp@1s", "--duration", "6",
+           "--dt", "0.5", "--csv", "o.csv"))
+    header, data = read_csv(tmp_path / "o.csv")
+    el0 = trim_json("cessna182", "--throttle", "100")["elevator_deg"]
+    t = data[:, 0]
+    want = el0 + np.where(t >= 2, 1.0, 0.0) + np.where((t >= 3) & (t < 4), -0.5, 0.0)
+    assert data[:, header.index("elevator_deg")] == pytest.approx(want)
+    assert data[:, header.index("throttle")] == pytest.approx(np.where(t >= 1, 110.0, 100.0))
+
+
+# --------------------------------------------------------------------------- events and exit codes
+
+
+def test_ground_contact_is_exit_0_with_the_event() -> None:
+    result = ok(run("simulate", "cessna182", "--glide", "--elevator", "0", "--height", "300", "--json"))
+    obj = json.loads(result.stdout)
+    t = trim_json("cessna182", "--glide", "--elevator", "0")
+    sink = -t["V_ft_s"] * math.sin(math.radians(t["gamma_deg"]))
+    assert obj["stopped_by"] == "ground" and obj["left_model"] is False and obj["completed"] is False
+    (event,) = obj["events"]
+    assert event["t_s"] == pytest.approx(300.0 / sink, rel=1e-8)
+    assert event["state"]["h_ft"] == 0.0 and obj["final"]["h_ft"] == 0.0
+    assert obj["t_end_s"] == event["t_s"]
+    assert "ground contact" in result.stderr
+    table = ok(run("simulate", "cessna182", "--glide", "--elevator", "0", "--height", "300")).stdout
+    assert "ground" in table
+
+
+def test_leaving_the_model_is_exit_0_with_a_warning() -> None:
+    result = ok(run("simulate", "transport", "--x-cm", "-0.3", "--initial",
+                    "V=505.98,alpha=0.5316,theta=0.5316,h=10000", "--throttle", "0.3", "--elevator", "6.357",
+                    "--duration", "300", "--json"))
+    obj = json.loads(result.stdout)
+    assert obj["left_model"] is True and obj["stopped_by"] in ("alpha", "speed")
+    assert obj["t_end_s"] < 300.0
+    assert "aerotool: warning:" in result.stderr and "left the model" in result.stderr
+
+
+def test_numerical_failure_is_exit_1_one_line_no_files(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    real = sim.scalar_state_derivative
+
+    def broken(ac, exact=False):  # type: ignore[no-untyped-def]
+        f = real(ac, exact)
+        return lambda *a: tuple(v * math.nan for v in f(*a))
+
+    monkeypatch.setattr(sim, "scalar_state_derivative", broken)
+    result = run("simulate", "cessna182", "--throttle", "100", "--csv", "o.csv", "--png", "figs")
+    assert result.exit_code == 1, (result.stdout, result.stderr)
+    assert result.stderr.count("\n") == 1 and result.stderr.startswith("aerotool: simulation failed: ")
+    assert list(tmp_path.iterdir()) == []
+
+
+BAD_SCHEDULES = [
+    ("t, elevator_deg\n0, 1\n5, abc\n", 3, "expected a number"),
+    ("t, elevator_deg\n0, 1\n5, 2\n4, 2\n", 4, "earlier"),
+    ("t, elevator, throttle\n0, 1, 2\n", 1, "unknown column"),
+    ("# header next\nt, throttle\n0, 100\n1\n", 4, "expected 2 values"),
+    ("t, throttle\n0, 100\n1, nan\n", 3, "finite"),
+]
+
+
+@pytest.mark.parametrize(("text", "line", "words"), BAD_SCHEDULES)
+def test_bad_schedule_names_file_and_line(tmp_path: Path, text: str, line: int, words: str) -> None:
+    (tmp_path / "bad.csv").write_text(text)
+    result = run("simulate", "cessna182", "--throttle", "100", "--schedule", "bad.csv", "--csv", "o.csv")
+    message = one_error_line(result, tmp_path, {"bad.csv"})
+    assert f"bad.csv:{line}: " in message and words in message
+
+
+BAD_ARGS = [
+    ["cessna182", "--throttle", "100", "--elevator-input", "bogus"],
+    ["cessna182", "--throttle", "100", "--elevator-input", "pulse:1deg@2s"],
+    ["cessna182", "--throttle", "100", "--throttle-input", "step:abc@1s"],
+    ["cessna182", "--initial", "V=abc"],
+    ["cessna182", "--initial", "alpha=2"],
+    ["cessna182", "--initial", "V=150,h=-10"],
+    ["cessna182", "--initial", "V=150", "--speed", "150"],
+    ["transport", "--pivot", "--x-cm", "0.25,0"],
+    ["transport", "--pivot", "--speed", "400", "--throttle", "0.3"],
+    ["cessna182"],
+    ["cessna182", "--throttle", "100", "--x-cm", "0,0.1"],
+    ["cessna182", "--throttle", "100", "--duration", "-5"],
+    ["cessna182", "--throttle", "100", "--schedule", "missing.csv"],
+]
+
+
+@pytest.mark.parametrize("args", BAD_ARGS, ids=[" ".join(a) for a in BAD_ARGS])
+def test_bad_input_is_exit_2_one_line_and_no_files(tmp_path: Path, args: list[str]) -> None:
+    result = run("simulate", *args, "--csv", "o.csv", "--png", "figs")
+    one_error_line(result, tmp_path, set())
+
+
+def one_error_line(result: Result, folder: Path, keep: set[str]) -> str:
+    assert result.exit_code == 2, (result.exit_code, result.stdout, result.stderr)
+    assert result.stdout == ""
+    assert result.stderr.count("\n") == 1 and result.stderr.startswith("aerotool: error: "), result.stderr
+    assert "Traceback" not in result.stderr
+    assert {p.name for p in folder.iterdir()} == keep  # nothing written
+    return result.stderr.strip()
+
+
+def test_help_documents_the_input_syntax() -> None:
+    text = ok(run("simulate", "--help")).stdout
+    for fragment in ("step:AMP@T", "pulse:AMP@T,WIDTH", "doublet:AMP@T,WIDTH", "--schedule", "--pivot"):
+        assert fragment in text
+
+
+# --------------------------------------------------------------------------- the docs' commands
+
+
+def doc_commands() -> list[tuple[str, list[str], int]]:
+    """(command, expected stdout substrings, exit code) for every ``$ aerotool`` line of the doc."""
+    out: list[tuple[str, list[str], int]] = []
+    in_code = False
+    for line in DOC.read_text(encoding="utf-8").splitlines():
+        if line.startswith("```"):
+            in_code = not in_code
+            continue
+        if not in_code:
+            continue
+        if line.startswith("$ aerotool "):
+            out.append((line[2:], [], 0))
+        elif out and line.startswith("# expect: "):
+            out[-1][1].append(line[len("# expect: "):])
+        elif out and line.startswith("# exit: "):
+            out[-1] = (out[-1][0], out[-1][1], int(line[len("# exit: "):]))
+    return out
+
+
+def test_the_doc_has_the_three_sections_and_commands() -> None:
+    text = DOC.read_text(encoding="utf-8")
+    for title in ("Exercise 15", "Exercise 18 (fly it)", "Exercise 19 (fly it)"):
+        assert re.search(rf"^#+ {re.escape(title)}\s*$", text, re.MULTILINE), title
+    assert len(doc_commands()) >= 10
+
+
+@pytest.mark.parametrize(("command", "expects", "code"), doc_commands(), ids=[c[0][9:60] for c in doc_commands()])
+def test_doc_command(command: str, expects: list[str], code: int) -> None:
+    words = shlex.split(command)
+    assert words[0] == "aerotool"
+    result = run(*words[1:])
+    assert result.exit_code == code, (result.stdout, result.stderr)
+    for text in expects:
+        assert text in result.stdout, text
