@@ -76,7 +76,7 @@ class _Boundary(TyperGroup):
 
         standalone = kwargs.pop("standalone_mode", True)
         try:
-            rv = super().main(*args, standalone_mode=False, **kwargs)
+            rv = super().main(*args, **{**kwargs, "standalone_mode": False})
         except NoArgsIsHelpError as exc:
             exc.show()  # no arguments at all: the help text, as usual
             if not standalone:

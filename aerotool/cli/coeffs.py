@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-
 import typer
 
 from aerotool.cli import common, options, parsing

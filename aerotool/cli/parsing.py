@@ -57,8 +57,8 @@ def values(option: str, text: str, dimension: u.Dimension = u.DIMENSIONLESS, def
             raise InputError(f"{option}: {count} points is more than {MAX_RANGE_POINTS}; use a larger STEP")
         # build the range in the unit the user wrote, where the numbers are round, and
         # round away the float residue of start + i*step (0.1*3 -> 0.30000000000000004)
-        factor = start / _number(parts[0]) if _number(parts[0]) not in (0.0, None) else (
-            step / _number(parts[2]) if _number(parts[2]) else 1.0)
+        n_start, n_step = _number(parts[0]), _number(parts[2])
+        factor = start / n_start if n_start else (step / n_step if n_step else 1.0)
         return np.round((start + step * np.arange(count)) / factor, 10) * factor
     items = [p for p in text.split(",")]
     if not text or any(not p.strip() for p in items):

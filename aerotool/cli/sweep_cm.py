@@ -3,13 +3,21 @@
 from __future__ import annotations
 
 import sys
+from typing import Annotated
 
 import typer
 
 from aerotool.cli import common, options, parsing
 from aerotool.cli.trim_options import TrimOptions, trim_spec
+from aerotool.core.errors import InputError
 from aerotool.core.sweep import full_sweep, static_sweep
 from aerotool.output.files import check_writable
+
+StabilityOpt = Annotated[
+    bool,
+    typer.Option("--stability", help="Add the linear model's largest eigenvalue real part and the dynamic "
+                 "stability boundary (needs --throttle or --speed)."),
+]
 
 
 def sweep_cm(
@@ -24,6 +32,7 @@ def sweep_cm(
     altitude: options.AltitudeOpt = None,
     density: options.DensityOpt = None,
     sets: options.SetOpt = None,
+    stability: StabilityOpt = False,
     csv: options.CsvOpt = None,
     png: options.PngFileOpt = None,
     json: options.JsonOpt = False,
@@ -34,26 +43,38 @@ def sweep_cm(
     (thrust moment 0, elevator fixed, default 0): alpha_e from CM(alpha_e) = 0 about the
     cm, with CL, CD, CL/CD there; no trim at the neutral point. With them: the full
     trim of `trim` at each x_cm (adds V, gamma, elevator, throttle).
+    --stability (with a flight condition) adds, per x_cm, the largest real part of the
+    linear model's eigenvalues and the dynamic stability boundary found by bisection;
+    with --png it also writes NAME-stability.png beside the sheet.
 
     Examples:
 
         aerotool sweep-cm cessna182 --x-cm -0.3:0.3:0.01 --png sweep.png
 
         aerotool sweep-cm transport --x-cm -0.4:0.1:0.01 --throttle 0.3 --csv sweep.csv
+
+        aerotool sweep-cm transport --x-cm -0.4:0.1:0.01 --throttle 0.3 --stability --png sweep.png
     """
     for path, option in ((csv, "--csv"), (png, "--png")):
         if path is not None:
             check_writable(path, option)
     ac, h_ft = common.load(aircraft, sets, None, None, altitude, density)
     xs = parsing.values("--x-cm", x_cm)
+    stab = None
     if throttle is None and speed is None and not glide and gamma is None:
+        if stability:
+            raise InputError("--stability needs a flight condition to linearize about: add --throttle or --speed")
         el = 0.0 if elevator is None else parsing.angle_rad("--elevator", elevator)
         result = static_sweep(ac, xs, el, moment == options.Moment.exact)
     else:
         spec = trim_spec(ac, TrimOptions(throttle, speed, glide, elevator, gamma, moment))
         result = full_sweep(ac, spec, xs, h_ft, progress=_progress_bar() if xs.size > 4000 else None)
+        if stability:
+            from aerotool.core.linear import stability_sweep
+
+            stab = stability_sweep(ac, spec, xs, h_ft)
     from aerotool.output import sweep_view
-    from aerotool.output.console import warn
+    from aerotool.output.console import info, warn
 
     if not (result.n_solutions > 0).all():
         missing = int((result.n_solutions == 0).sum())
@@ -64,17 +85,38 @@ def sweep_cm(
     if csv is not None:
         from aerotool.output.files import write_csv
 
-        write_csv(csv, *sweep_view.sweep_columns(result))
+        header, columns = sweep_view.sweep_columns(result)
+        if stab is not None:
+            header = [*header, "max_real_rad_s", "dynamically_stable"]
+            columns = [*columns, stab.max_real_rad_s, stab.stable]
+        write_csv(csv, header, columns)
     if png is not None and png_bytes is not None:
         from aerotool.output.files import write_atomic
 
         write_atomic(png, png_bytes)
+        if stab is not None:
+            from aerotool.output.stability_figure import save_stability_figure
+
+            extra = png.with_name(f"{png.stem}-stability{png.suffix or '.png'}")
+            save_stability_figure(stab, extra)
+            info(f"stability plot written to {extra}")
+    if stab is not None:
+        if stab.boundary_x_cm == stab.boundary_x_cm:
+            info(f"dynamic stability boundary at x_cm = {stab.boundary_x_cm:.5f} cbar "
+                 f"(neutral point {stab.x_np:.5f} cbar); aft of it the aircraft is dynamically unstable")
+        else:
+            warn("no dynamic stability boundary inside the swept x_cm range")
     if json:
         from aerotool.output.files import emit_json
 
-        emit_json(sweep_view.sweep_record(result))
+        record = sweep_view.sweep_record(result)
+        if stab is not None:
+            from aerotool.output.linear_view import stability_record
+
+            record["stability"] = stability_record(stab)
+        emit_json(record)
     else:
-        sweep_view.sweep_table(result)
+        sweep_view.sweep_table(result, stab)
 
 
 def _progress_bar():  # type: ignore[no-untyped-def]

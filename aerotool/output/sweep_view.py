@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from aerotool.core.linear import StabilitySweep
 from aerotool.core.sweep import CmSweep
 from aerotool.output.files import write_atomic
 from aerotool.output.tables import fmt, print_tables, table
@@ -47,13 +48,15 @@ def sweep_record(s: CmSweep) -> dict[str, Any]:
     }
 
 
-def sweep_table(s: CmSweep, most_rows: int = 21) -> None:
-    """A readable subset of rows with units in the headers."""
+def sweep_table(s: CmSweep, stab: StabilitySweep | None = None, most_rows: int = 21) -> None:
+    """A readable subset of rows with units in the headers (and the dynamic stability)."""
     n = s.x_cm.size
     idx = np.arange(n) if n <= most_rows else np.unique(np.linspace(0, n - 1, most_rows).round().astype(int))
     headers = ["x_cm [cbar]", "static margin [cbar]", "alpha_e [deg]", "CL", "CD", "L/D"]
     if s.kind == "full":
         headers += ["V [ft/s]", "gamma [deg]", "elevator [deg]", "throttle"]
+    if stab is not None:
+        headers += ["max Re(eig) [1/s]", "dynamics"]
     rows = []
     for i in idx:
         row = [fmt(s.x_cm[i]), fmt(s.static_margin[i]) + ("" if s.static_margin[i] > 0 else " !")]
@@ -64,12 +67,17 @@ def sweep_table(s: CmSweep, most_rows: int = 21) -> None:
             if s.kind == "full":
                 row += [fmt(s.V_ft_s[i], 5), fmt(s.gamma_rad[i] * DEG), fmt(s.elevator_rad[i] * DEG),
                         fmt(s.throttle[i], 4)]
+        if stab is not None and s.n_solutions[i] > 0:
+            row += [f"{stab.max_real_rad_s[i]:+.4f}", "stable" if stab.stable[i] else "unstable"]
         rows.append(row)
     what = ("static trim CM(alpha_e) = 0, thrust moment 0, elevator "
             f"{fmt(float(s.elevator_rad[0]) * DEG)} deg" if s.kind == "static" else f"{s.spec.describe()} trim"
             if s.spec else "")
     caption = (f"x_np = {s.x_np:.4f} cbar; '!' = cg at or behind the neutral point (statically unstable); "
                f"{idx.size} of {n} rows shown, --csv/--json for all")
+    if stab is not None and stab.boundary_x_cm == stab.boundary_x_cm:
+        caption += (f"; dynamic stability boundary x_cm = {stab.boundary_x_cm:.4f} cbar "
+                    "(linear model about each trim, chapter 5)")
     print_tables(table(f"{s.aircraft}: cg sweep, {what}", headers, rows, caption=caption))
 
 

@@ -58,3 +58,28 @@ def test_bad_range_leaves_no_file(tmp_path):
     out = tmp_path / "s.csv"
     r = runner.invoke(app, ["sweep-cm", "cessna182", "--x-cm", "0.3:-0.3:0.01", "--csv", str(out)])
     assert r.exit_code == 2 and not out.exists()
+
+
+def test_stability_columns_and_boundary(tmp_path):
+    out = tmp_path / "s.csv"
+    png = tmp_path / "s.png"
+    r = runner.invoke(app, ["sweep-cm", "transport", "--x-cm", "-0.3:-0.2:0.01", "--throttle", "0.3",
+                            "--stability", "--json", "--csv", str(out), "--png", str(png)])
+    assert r.exit_code == 0, r.stderr
+    data = json.loads(r.stdout)
+    stab = data["stability"]
+    boundary = stab["boundary_x_cm"]
+    rows = stab["rows"]
+    # the boundary separates the unstable rows (aft) from the stable ones (forward)
+    assert all(not row["stable"] for row in rows if row["x_cm"] < boundary)
+    assert all(row["stable"] for row in rows if row["x_cm"] > boundary)
+    assert all((row["max_real_rad_s"] > 0) != row["stable"] for row in rows)
+    assert "dynamic stability boundary" in r.stderr
+    header = next(csv.reader(out.open()))
+    assert header[-2:] == ["max_real_rad_s", "dynamically_stable"]
+    assert (tmp_path / "s-stability.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_stability_needs_a_flight_condition():
+    r = runner.invoke(app, ["sweep-cm", "cessna182", "--x-cm", "-0.2:0.2:0.1", "--stability"])
+    assert r.exit_code == 2 and "--throttle" in r.stderr
