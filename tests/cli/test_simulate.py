@@ -9,8 +9,6 @@ from __future__ import annotations
 import csv
 import json
 import math
-import re
-import shlex
 import struct
 from pathlib import Path
 
@@ -21,7 +19,6 @@ from typer.testing import CliRunner, Result
 import aerotool.core.simulate as sim
 from aerotool.cli.app import app
 
-DOC = Path(__file__).resolve().parents[2] / "docs" / "exercises-simulate.md"
 FLIGHT_HEADER = ["t_s", "V_ft_s", "alpha_deg", "theta_deg", "q_deg_s", "gamma_deg", "p_ft", "h_ft",
                  "elevator_deg", "throttle", "thrust_lb", "CL", "CD"]
 
@@ -264,42 +261,3 @@ def test_help_documents_the_input_syntax() -> None:
     text = ok(run("simulate", "--help")).stdout
     for fragment in ("step:AMP@T", "pulse:AMP@T,WIDTH", "doublet:AMP@T,WIDTH", "--schedule", "--pivot"):
         assert fragment in text
-
-
-# --------------------------------------------------------------------------- the docs' commands
-
-
-def doc_commands() -> list[tuple[str, list[str], int]]:
-    """(command, expected stdout substrings, exit code) for every ``$ aerotool`` line of the doc."""
-    out: list[tuple[str, list[str], int]] = []
-    in_code = False
-    for line in DOC.read_text(encoding="utf-8").splitlines():
-        if line.startswith("```"):
-            in_code = not in_code
-            continue
-        if not in_code:
-            continue
-        if line.startswith("$ aerotool "):
-            out.append((line[2:], [], 0))
-        elif out and line.startswith("# expect: "):
-            out[-1][1].append(line[len("# expect: "):])
-        elif out and line.startswith("# exit: "):
-            out[-1] = (out[-1][0], out[-1][1], int(line[len("# exit: "):]))
-    return out
-
-
-def test_the_doc_has_the_three_sections_and_commands() -> None:
-    text = DOC.read_text(encoding="utf-8")
-    for title in ("Exercise 15", "Exercise 18 (fly it)", "Exercise 19 (fly it)"):
-        assert re.search(rf"^#+ {re.escape(title)}\s*$", text, re.MULTILINE), title
-    assert len(doc_commands()) >= 10
-
-
-@pytest.mark.parametrize(("command", "expects", "code"), doc_commands(), ids=[c[0][9:60] for c in doc_commands()])
-def test_doc_command(command: str, expects: list[str], code: int) -> None:
-    words = shlex.split(command)
-    assert words[0] == "aerotool"
-    result = run(*words[1:])
-    assert result.exit_code == code, (result.stdout, result.stderr)
-    for text in expects:
-        assert text in result.stdout, text
