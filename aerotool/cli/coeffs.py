@@ -56,15 +56,11 @@ def coeffs(
         from aerotool.output.files import write_atomic
 
         write_atomic(png, png_bytes)
-    if json:
-        from aerotool.output.files import emit_json
-        from aerotool.output.records import coefficient_record
+    from aerotool.output.records import coefficient_record
+    from aerotool.output.render import show
+    from aerotool.output.tables import coefficient_tables
 
-        emit_json(coefficient_record(result))
-    else:
-        from aerotool.output.tables import coefficient_tables
-
-        coefficient_tables(result)
+    show(result, json, coefficient_record, coefficient_tables)
 
 
 def register(app: typer.Typer) -> None:

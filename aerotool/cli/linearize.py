@@ -108,15 +108,10 @@ def linearize(
         from aerotool.output.linear_figure import save_eigenvalue_figure
 
         save_eigenvalue_figure(model, png)
-    if json:
-        from aerotool.output.files import emit_json
-        from aerotool.output.linear_view import linear_record
+    from aerotool.output.linear_view import linear_record, linear_tables
+    from aerotool.output.render import show
 
-        emit_json(linear_record(model))
-    else:
-        from aerotool.output.linear_view import linear_tables
-
-        linear_tables(model)
+    show(model, json, linear_record, linear_tables)
 
 
 def register(app: typer.Typer) -> None:

@@ -179,15 +179,10 @@ def matrix(
     """
     theta_rad = None if theta is None else parsing.angle_rad("--theta", theta)
     result = analyze_matrix(parse_matrix(text, theta_rad))
-    if json:
-        from aerotool.output.files import emit_json
-        from aerotool.output.linear_view import matrix_record
+    from aerotool.output.linear_view import matrix_record, matrix_tables
+    from aerotool.output.render import show
 
-        emit_json(matrix_record(result))
-    else:
-        from aerotool.output.linear_view import matrix_tables
-
-        matrix_tables(result)
+    show(result, json, matrix_record, matrix_tables)
 
 
 def register(app: typer.Typer) -> None:

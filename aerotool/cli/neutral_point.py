@@ -30,15 +30,11 @@ def neutral_point(
     ac, _ = common.load(aircraft, sets)
     xs = np.array([ac.x_cm]) if x_cm is None else parsing.values("--x-cm", x_cm)
     result = neutral_point_report(ac, xs, parsing.angle_rad("--elevator", elevator))
-    if json:
-        from aerotool.output.files import emit_json
-        from aerotool.output.records import neutral_point_record
+    from aerotool.output.records import neutral_point_record
+    from aerotool.output.render import show
+    from aerotool.output.tables import neutral_point_table
 
-        emit_json(neutral_point_record(result))
-    else:
-        from aerotool.output.tables import neutral_point_table
-
-        neutral_point_table(result)
+    show(result, json, neutral_point_record, neutral_point_table)
 
 
 def register(app: typer.Typer) -> None:

@@ -403,15 +403,10 @@ def simulate(
         from aerotool.output.simulate_figures import save_flight_figures
 
         save_flight_figures(tr, png_target)
-    if json:
-        from aerotool.output.files import emit_json
-        from aerotool.output.simulate_view import flight_record
+    from aerotool.output.render import show
+    from aerotool.output.simulate_view import flight_record, flight_tables
 
-        emit_json(flight_record(tr))
-    else:
-        from aerotool.output.simulate_view import flight_tables
-
-        flight_tables(tr)
+    show(tr, json, flight_record, flight_tables)
 
 
 def _run_pivot(aircraft: str, speed: str | None, elevator: str | None, x_cm: str | None, alpha0: str | None,
@@ -450,15 +445,10 @@ def _run_pivot(aircraft: str, speed: str | None, elevator: str | None, x_cm: str
 
         png.parent.mkdir(parents=True, exist_ok=True)
         save_pivot_figure(run, png)
-    if json:
-        from aerotool.output.files import emit_json
-        from aerotool.output.simulate_view import pivot_record
+    from aerotool.output.render import show
+    from aerotool.output.simulate_view import pivot_record, pivot_tables
 
-        emit_json(pivot_record(run))
-    else:
-        from aerotool.output.simulate_view import pivot_tables
-
-        pivot_tables(run)
+    show(run, json, pivot_record, pivot_tables)
 
 
 def register(app: typer.Typer) -> None:

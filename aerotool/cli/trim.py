@@ -43,19 +43,10 @@ def trim(
     ac, h_ft = common.load(aircraft, sets, x_cm, None, altitude, density)
     spec = trim_spec(ac, TrimOptions(throttle, speed, glide, elevator, gamma, moment))
     result = solve_trim(ac, spec, h_ft)
-    from aerotool.output.console import warn
+    from aerotool.output import trim_view
+    from aerotool.output.render import show
 
-    for w in result.warnings:
-        warn(w)
-    if json:
-        from aerotool.output.files import emit_json
-        from aerotool.output.trim_view import trim_record
-
-        emit_json(trim_record(result))
-    else:
-        from aerotool.output.trim_view import trim_table
-
-        trim_table(result)
+    show(result, json, trim_view.trim_record, trim_view.trim_table, result.warnings)
 
 
 def register(app: typer.Typer) -> None:

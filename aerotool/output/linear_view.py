@@ -18,7 +18,7 @@ import numpy as np
 from aerotool.core.linear import LinearModel, Mode, StabilitySweep
 from aerotool.core.matrix import MatrixAnalysis
 from aerotool.output.files import check_writable, write_atomic, write_csv
-from aerotool.output.tables import fmt, print_tables, table
+from aerotool.output.tables import fmt, print_tables, sig, table
 from aerotool.output.trim_view import trim_record
 
 DEG = 180.0 / math.pi
@@ -82,17 +82,6 @@ def linear_record(m: LinearModel) -> dict[str, Any]:
         "method": m.method,
         "trim": trim_record(m.trim),
     }
-
-
-def sig(value: float, digits: int = 4) -> str:
-    """A number with `digits` significant digits (fmt keeps only 4 decimals below 1)."""
-    if value is None or not math.isfinite(value):
-        return "—"
-    if value == 0:
-        return "0"
-    if abs(value) >= 1e5 or abs(value) < 1e-3:
-        return f"{value:.{digits - 1}e}"
-    return f"{value:.{digits}g}"
 
 
 def _eig_text(w: complex) -> str:

@@ -27,6 +27,17 @@ def fmt(value: float, digits: int = 4) -> str:
     return f"{value:.{digits}g}" if abs(value) >= 1 else f"{value:.{digits}f}"
 
 
+def sig(value: float, digits: int = 4) -> str:
+    """A number with `digits` significant digits at any size (eigenvalues, small rates)."""
+    if value is None or not math.isfinite(value):
+        return "—"
+    if value == 0:
+        return "0"
+    if abs(value) >= 1e5 or abs(value) < 1e-3:
+        return f"{value:.{digits - 1}e}"
+    return f"{value:.{digits}g}"
+
+
 def table(title: str, headers: Sequence[str], rows: Sequence[Sequence[str]], caption: str | None = None) -> Any:
     """A rich Table with right-aligned numeric columns; text is literal (no rich markup)."""
     from rich.table import Table
