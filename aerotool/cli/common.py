@@ -11,6 +11,16 @@ from aerotool.core.errors import InputError
 from aerotool.model import units as u
 from aerotool.model.loader import load_aircraft
 
+MAX_CM_OFFSET = 2.0
+"""|x_cm|, |z_cm| (fractions of cbar) beyond which a mass-centre position is refused."""
+
+
+def check_cm(option: str, value: float) -> None:
+    """Refuse a mass centre more than :data:`MAX_CM_OFFSET` chords from R (exit 2)."""
+    if not abs(value) <= MAX_CM_OFFSET:
+        raise InputError(f"{option}: expected a mass-centre offset within +-{MAX_CM_OFFSET:g} cbar of R, "
+                         f"got {value:g}")
+
 
 def load(
     ref: str,
@@ -26,6 +36,9 @@ def load(
     constant density; neither keeps the file's (default sea-level) constant density.
     """
     aircraft = load_aircraft(ref, sets or ())
+    for option, text in (("--x-cm", x_cm), ("--z-cm", z_cm)):
+        if text is not None:
+            check_cm(option, parsing.number(option, text))
     if x_cm is not None or z_cm is not None:
         aircraft = aircraft.with_cm(
             None if x_cm is None else parsing.number("--x-cm", x_cm),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 from typing import Annotated
 
@@ -60,6 +61,7 @@ def sweep_cm(
             check_writable(path, option)
     ac, h_ft = common.load(aircraft, sets, None, None, altitude, density)
     xs = parsing.values("--x-cm", x_cm)
+    common.check_cm("--x-cm", float(max(abs(xs.min()), abs(xs.max()))))
     stab = None
     if throttle is None and speed is None and not glide and gamma is None:
         if stability:
@@ -79,6 +81,12 @@ def sweep_cm(
     if not (result.n_solutions > 0).all():
         missing = int((result.n_solutions == 0).sum())
         warn(f"no trim at {missing} of {xs.size} x_cm points: {result.no_trim_reason}")
+    beyond = result.beyond_alpha_limits
+    if beyond.any():
+        lo, hi = (math.degrees(v) for v in result.alpha_limits_rad)
+        warn(f"{int(beyond.sum())} of {xs.size} trims have alpha outside the aircraft's limits [{lo:g}, {hi:g}] deg "
+             f"(x_cm {result.x_cm[beyond].min():.4g} .. {result.x_cm[beyond].max():.4g}): beyond stall, the linear "
+             "lift model does not hold there")
     if (result.static_margin <= 0).any():
         warn(f"x_cm at or behind the neutral point ({result.x_np:.4f} cbar) give statically unstable trims")
     png_bytes = sweep_view.render_sweep_figure(result) if png is not None else None  # draw before writing

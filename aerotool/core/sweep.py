@@ -50,6 +50,8 @@ class CmSweep:
         What a full sweep fixed.
     no_trim_reason : str
         Why rows without a trim have none.
+    alpha_limits_rad : tuple of float
+        The aircraft's alpha limits, to mark trims beyond them (stall).
     """
 
     aircraft: str
@@ -69,6 +71,13 @@ class CmSweep:
     n_solutions: NDArray
     spec: TrimSpec | None
     no_trim_reason: str
+    alpha_limits_rad: tuple[float, float]
+
+    @property
+    def beyond_alpha_limits(self) -> NDArray:
+        """Rows whose trim alpha lies outside the aircraft's alpha limits."""
+        a = np.where(self.n_solutions > 0, self.alpha_rad, 0.0)
+        return (self.n_solutions > 0) & ((a < self.alpha_limits_rad[0]) | (a > self.alpha_limits_rad[1]))
 
 
 def static_alpha_trim(ac: Aircraft, x_cm: NDArray, elevator_rad: float, exact: bool) -> tuple[NDArray, NDArray]:
@@ -130,6 +139,7 @@ def static_sweep(ac: Aircraft, x_cm: ArrayLike, elevator_rad: float = 0.0, exact
         n_solutions=count, spec=None,
         no_trim_reason=(f"no alpha in [{lo:g}, {hi:g}] deg makes CM about the cm zero; at the neutral point "
                         f"(x_np = {x_np:.4f} cbar) CM does not depend on alpha at all"),
+        alpha_limits_rad=ac.limits.alpha_rad,
     )
 
 
@@ -172,4 +182,5 @@ def full_sweep(
         n_solutions=cat("n_solutions"), spec=spec,
         no_trim_reason=f"no {spec.describe()} equilibrium with alpha in the searched range (run `trim` at that "
                        "x_cm for the reason)",
+        alpha_limits_rad=ac.limits.alpha_rad,
     )

@@ -30,7 +30,15 @@ DEG = math.pi / 180.0
 ALPHA_DOMAIN_RAD = (-20.0 * DEG, 40.0 * DEG)
 """Angles of attack searched for trims (rad). Outside the file's limits they are warned about."""
 ELEVATOR_DOMAIN_RAD = (-60.0 * DEG, 60.0 * DEG)
-SPEED_DOMAIN_FT_S = (1.0, 3000.0)
+SPEED_DOMAIN_FT_S = (1.0, 1000.0)
+"""Speeds searched (ft/s): up to about Mach 0.9 at sea level; the aerodynamic model is
+incompressible, so equilibria beyond it (a vertical dive at Mach 1.7) are not physical."""
+GAMMA_DOMAIN_RAD = 60.0 * DEG
+STEEP_PATH_RAD = 30.0 * DEG
+"""|gamma| above which a trim is warned about as steep."""
+MACH_08_FT_S = 0.8 * 1116.4
+"""Mach 0.8 at sea level (ft/s), above which a trim is warned about."""
+"""|gamma| searched: steeper equilibria are outside the conditions the data describe."""
 ALPHA_GRID_RAD = np.arange(-20.0, 40.0 + 1e-9, 0.5) * DEG
 """The alpha grid on which trims are bracketed before Newton's method refines them."""
 
@@ -275,7 +283,8 @@ def _starts(ac: Aircraft, spec: TrimSpec, fixed: dict[str, NDArray], rho: float,
         # the closest-approach start only runs where no bracket was found
         closest = np.argmin(mag, axis=1)
         fallback = np.take_along_axis(u, closest[:, None, None], axis=1)
-        fallback = np.where(np.isfinite(fallback), fallback, _fallback_start(ac, spec, fixed, rho, x_cm))
+        with np.errstate(all="ignore"):
+            fallback = np.where(np.isfinite(fallback), fallback, _fallback_start(ac, spec, fixed, rho, x_cm))
         fallback = np.where(has.any(axis=1)[:, None, None], np.nan, fallback)
         starts.append(np.concatenate([sc, fallback], axis=1))
     return np.concatenate(starts, axis=1)
@@ -297,7 +306,7 @@ def _in_domain(spec: TrimSpec, u: NDArray, physical: bool = True) -> NDArray:
         if name == "V":
             ok &= (u[..., i] > SPEED_DOMAIN_FT_S[0]) & (u[..., i] < SPEED_DOMAIN_FT_S[1])
         elif name == "gamma":
-            ok &= np.abs(u[..., i]) < 0.5 * math.pi - 1e-6
+            ok &= np.abs(u[..., i]) < GAMMA_DOMAIN_RAD
         elif name == "elevator":
             ok &= (u[..., i] > ELEVATOR_DOMAIN_RAD[0]) & (u[..., i] < ELEVATOR_DOMAIN_RAD[1])
         elif physical:
@@ -478,16 +487,19 @@ def _collect(ac: Aircraft, spec: TrimSpec, xs: NDArray, u: NDArray, r: NDArray, 
 
 
 def _preference(ac: Aircraft, v: dict[str, NDArray]) -> NDArray:
-    """Lower is what a pilot would fly: inside the file's limits, then the lowest alpha."""
+    """Lower is what a pilot would fly: inside the file's limits, positive lift, a moderate
+    path and speed (each thing warned about counts against), then the lowest alpha."""
     lim = ac.limits
     alpha = v["alpha"]
+    CL = ae.lift_coefficient(ac.aero, alpha, v["elevator"])
+    warned = (CL < 0).astype(float) + (np.abs(v["gamma"]) > STEEP_PATH_RAD) + (v["V"] > MACH_08_FT_S)
     penalty = ((alpha < lim.alpha_rad[0]) | (alpha > lim.alpha_rad[1])).astype(float)
     el = v["elevator"]
     penalty += ((el < lim.elevator_rad[0]) | (el > lim.elevator_rad[1])).astype(float)
     if lim.throttle is not None:
         th = v["throttle"]
         penalty += ((th < lim.throttle[0] - 1e-9) | (th > lim.throttle[1] + 1e-9)).astype(float)
-    return np.nan_to_num(penalty * 100.0 + alpha, nan=np.inf)
+    return np.nan_to_num((penalty + warned) * 100.0 + alpha, nan=np.inf)
 
 
 def _point(ac: Aircraft, spec: TrimSpec, u: NDArray, x_cm: float, rho: float) -> TrimPoint:
@@ -518,10 +530,10 @@ def _warnings(ac: Aircraft, p: TrimPoint, margin: float) -> list[str]:
     if lim.throttle is not None and not lim.throttle[0] - 1e-9 <= p.throttle <= lim.throttle[1] + 1e-9:
         out.append(f"throttle = {p.throttle:.4g} is outside the aircraft's limits "
                    f"[{lim.throttle[0]:g}, {lim.throttle[1]:g}] {ac.propulsion.throttle_unit}")
-    if abs(p.gamma_rad) > 30 * DEG:
+    if abs(p.gamma_rad) > STEEP_PATH_RAD:
         out.append(f"gamma = {p.gamma_rad * d:.1f} deg: a steep {'climb' if p.gamma_rad > 0 else 'dive'}, "
                    "far from the conditions the aerodynamic data describe")
-    if p.V_ft_s > 0.8 * 1116.4:
+    if p.V_ft_s > MACH_08_FT_S:
         out.append(f"V = {p.V_ft_s:.0f} ft/s is above Mach 0.8 at sea level: the incompressible "
                    "aerodynamic model does not hold there")
     if p.CL < 0:

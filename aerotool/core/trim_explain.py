@@ -24,7 +24,7 @@ def explain_no_trim(ac: Aircraft, spec: TrimSpec, h_ft: float, closest: NDArray,
     throttle than given (minimum required throttle over the speed range); otherwise the
     closest point the solver reached and its residuals.
     """
-    from aerotool.core.trim import ALPHA_DOMAIN_RAD
+    from aerotool.core.trim import ALPHA_DOMAIN_RAD, ELEVATOR_DOMAIN_RAD
 
     fixed = spec.fixed
     lo, hi = ALPHA_DOMAIN_RAD
@@ -63,6 +63,36 @@ def explain_no_trim(ac: Aircraft, spec: TrimSpec, h_ft: float, closest: NDArray,
                 f"{alpha_roots[0] * DEG:.2f} deg (4.18), where CL = {float(CL[0]):.4f} is not positive: there is no "
                 "lift to glide on; use less nose-down (positive) elevator"
             )
+        if "V" in fixed and ac.propulsion.thrust_moment_arm_ft == 0.0 and ac.propulsion.thrust_angle_rad == 0.0:
+            lift = 0.5 * rho_of(ac, h_ft) * fixed["V"] ** 2 * ac.wing_area_ft2 * CL
+            if (lift > ac.weight_lb).all():
+                return NoSolutionError(
+                    f"no {spec.describe()} trim: with elevator {el * DEG:.2f} deg the moment balances at alpha = "
+                    f"{alpha_roots[0] * DEG:.2f} deg, where the lift at {fixed['V']:.1f} ft/s is {float(lift[0]):.0f} "
+                    f"lb, more than the weight {ac.weight_lb:.0f} lb: no flight path balances it (cos(gamma) would "
+                    "exceed 1); fly slower or move the elevator trailing edge down"
+                )
+    if fixed.get("throttle") == 0.0 and "gamma" in fixed:
+        CL = np.linspace(0.01, 4.0, 4000)
+        ld = CL / ae.drag_coefficient(ac.aero, CL)
+        best = float(ld.max())
+        shallowest = -math.atan(1.0 / best)
+        if fixed["gamma"] > shallowest:
+            return NoSolutionError(
+                f"no glide at gamma = {fixed['gamma'] * DEG:.2f} deg: the best lift-to-drag ratio is {best:.2f}, so "
+                f"the shallowest glide is {shallowest * DEG:.2f} deg (tan(gamma) = -CD/CL, 4.3.3); a shallower "
+                "path needs thrust"
+            )
+    if "V" in fixed and "gamma" in fixed:
+        qS = 0.5 * rho_of(ac, h_ft) * fixed["V"] ** 2 * ac.wing_area_ft2
+        CL_needed = ac.weight_lb * math.cos(fixed["gamma"]) / qS
+        CL_top = float(ae.lift_coefficient(ac.aero, hi, ELEVATOR_DOMAIN_RAD[1]))
+        if CL_needed > CL_top:
+            return NoSolutionError(
+                f"no {spec.describe()} trim at {fixed['V']:.1f} ft/s: holding the weight needs CL = {CL_needed:.3f}, "
+                f"more than the model gives anywhere in the searched range (CL = {CL_top:.3f} at alpha = "
+                f"{hi * DEG:g} deg): the speed is too low; fly faster"
+            )
     if "throttle" in fixed and "gamma" in fixed and fixed["throttle"] > 0:
         speeds = np.geomspace(20.0, 2000.0, 200)
         req = _required_throttle(ac, spec, speeds, h_ft)
@@ -78,10 +108,18 @@ def explain_no_trim(ac: Aircraft, spec: TrimSpec, h_ft: float, closest: NDArray,
                 f"no {spec.describe()} trim: {flight} needs a throttle of at least {req[i]:.4g} {unit} "
                 f"(at V = {speeds[i]:.0f} ft/s); {fixed['throttle']:.4g} {unit} is not enough. {closest_text}"
             )
+    from aerotool.core.trim import GAMMA_DOMAIN_RAD, SPEED_DOMAIN_FT_S
+
     return NoSolutionError(
-        f"no {spec.describe()} trim with alpha in [{lo * DEG:g}, {hi * DEG:g}] deg and a positive speed: "
-        f"the equations (4.17) have no root there. {closest_text}"
+        f"no {spec.describe()} trim with alpha in [{lo * DEG:g}, {hi * DEG:g}] deg, V up to "
+        f"{SPEED_DOMAIN_FT_S[1]:g} ft/s (about Mach 0.9) and |gamma| < {GAMMA_DOMAIN_RAD * DEG:g} deg: the "
+        f"equations (4.17) have no root there. {closest_text}"
     )
+
+
+def rho_of(ac: Aircraft, h_ft: float) -> float:
+    """Air density (slug/ft^3) at the trim height."""
+    return float(ac.atmosphere.density(h_ft))
 
 
 def _required_throttle(ac: Aircraft, spec: TrimSpec, speeds: NDArray, h_ft: float) -> NDArray:

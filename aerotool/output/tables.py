@@ -38,13 +38,19 @@ def sig(value: float, digits: int = 4) -> str:
     return f"{value:.{digits}g}"
 
 
-def table(title: str, headers: Sequence[str], rows: Sequence[Sequence[str]], caption: str | None = None) -> Any:
-    """A rich Table with right-aligned numeric columns; text is literal (no rich markup)."""
+def table(title: str, headers: Sequence[str], rows: Sequence[Sequence[str]], caption: str | None = None,
+          compact: bool = False) -> Any:
+    """A rich Table with right-aligned numeric columns; text is literal (no rich markup).
+
+    `compact` drops the vertical rules (for wide tables that must fit 100 columns).
+    """
+    from rich import box
     from rich.table import Table
     from rich.text import Text
 
     t = Table(title=Text(title), caption=Text(caption) if caption else None, title_justify="left",
-              caption_justify="left")
+              caption_justify="left", box=box.SIMPLE_HEAD if compact else box.HEAVY_HEAD,
+              padding=(0, 1) if not compact else (0, 0, 0, 1))
     for h in headers:
         t.add_column(Text(h), justify="left" if h in ("quantity", "verdict", "name", "aircraft", "description", "unit",
                                                  "coefficient", "mode", "note") else "right")

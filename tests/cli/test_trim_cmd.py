@@ -91,3 +91,19 @@ def test_altitude_lowers_density_and_raises_speed():
     # ISA at 10 000 ft: sigma = (1 - 6.8756e-6 h)^4.2559 = 0.7385
     assert high["density_slug_ft3"] == pytest.approx(2.3769e-3 * 0.73848, rel=1e-3)
     assert high["alpha_deg"] > low["alpha_deg"]
+
+
+@pytest.mark.parametrize(
+    "args",
+    [["--speed", "100", "--gamma", "95"], ["--throttle", "100", "--elevator", "70"], ["--throttle", "100", "--x-cm",
+                                                                                       "1e9"]],
+)
+def test_out_of_range_angles_and_cg_exit_2(args):
+    r = run("trim", "cessna182", *args)
+    assert r.exit_code == 2 and "expected" in r.stderr and r.stderr.count("\n") == 1
+
+
+def test_no_runtime_warnings_leak_to_stderr():
+    r = run("trim", "cessna182", "--speed", "150", "--elevator", "0")
+    assert r.exit_code == 1
+    assert "RuntimeWarning" not in r.stderr and r.stderr.count("\n") == 1

@@ -206,3 +206,56 @@ def test_batch_equals_single_trims(transport):
         p = trim(transport.with_cm(x), spec).solution
         assert batch.V_ft_s[i] == pytest.approx(p.V_ft_s, rel=1e-12)
         assert batch.elevator_rad[i] == pytest.approx(p.elevator_rad, abs=1e-12)
+
+
+def test_shallow_glide_is_explained_with_the_best_lift_to_drag(cessna):
+    """Best L/D of the polar (3.14) with CL_at_CD_min = 0 is 1 / (2 sqrt(k CD_min))."""
+    a = cessna.aero
+    best = 1.0 / (2.0 * math.sqrt(a.k * a.CD_min))
+    with pytest.raises(NoSolutionError, match="shallowest glide") as info:
+        trim(cessna, TrimSpec.from_options(glide=True, gamma_rad=-3 * DEG))
+    shallowest = float(re.search(r"shallowest glide is (-[0-9.]+) deg", str(info.value)).group(1))
+    assert shallowest == pytest.approx(-math.degrees(math.atan(1 / best)), abs=0.006)
+
+
+def test_too_slow_and_too_much_lift_are_explained(cessna):
+    with pytest.raises(NoSolutionError, match="too low"):
+        trim(cessna, TrimSpec.from_options(speed_ft_s=40.0))
+    # el = 0: the moment balances at alpha = CM0/-CM_alpha; the lift there at 150 ft/s exceeds W
+    a = cessna.aero
+    alpha = -a.CM0 / a.CM_alpha
+    lift = 0.5 * RHO * 150.0**2 * cessna.wing_area_ft2 * (a.CL0 + a.CL_alpha * alpha)
+    assert lift > cessna.weight_lb
+    with pytest.raises(NoSolutionError, match="more than the weight"):
+        trim(cessna, TrimSpec.from_options(speed_ft_s=150.0, elevator_rad=0.0))
+
+
+def test_supersonic_dive_roots_are_outside_the_domain(transport, steady_equations):
+    """With the elevator of 19 (a) held and the cg moved forward, the only root of (4.17) is a
+    near-vertical dive beyond Mach 1: not reported as a trim of this low-speed model."""
+    ac = transport.with_cm(0.0)
+    spec = TrimSpec.from_options(elevator_rad=6.357 * DEG, throttle=0.3)
+    with pytest.raises(NoSolutionError, match=r"about Mach 0\.9"):
+        trim(ac, spec)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(which=st.sampled_from(["cessna", "transport"]), el_deg=st.floats(-12.0, 2.0), z=st.floats(-0.2, 0.2),
+       x_cm=st.floats(-0.1, 0.2), h_ft=st.floats(0.0, 15000.0), exact=st.booleans())
+def test_random_glides_satisfy_the_equations(cessna, transport, steady_equations, which, el_deg, z, x_cm, h_ft,
+                                             exact):
+    """Glides over elevator, cg (x and z), exact/approximate moment and ISA height."""
+    from aerotool.core.atmosphere import Atmosphere
+
+    ac = (cessna if which == "cessna" else transport).with_cm(x_cm, z).with_atmosphere(Atmosphere("isa"))
+    rho = 2.3769e-3 * (1 - 6.8756e-6 * h_ft) ** 4.2559          # ISA troposphere, written again
+    try:
+        r = trim(ac, TrimSpec.from_options(glide=True, elevator_rad=el_deg * DEG, exact_moment=exact), h_ft=h_ft)
+    except NoSolutionError as exc:
+        assert "lift" in str(exc) or "never reaches zero" in str(exc)
+        return
+    assert r.rho_slug_ft3 == pytest.approx(rho, rel=2e-4)
+    for p in (r.solution, *r.other_solutions):
+        res = steady_equations(ac, p.V_ft_s, p.alpha_rad, p.gamma_rad, p.elevator_rad, 0.0, r.rho_slug_ft3, exact)
+        assert max(abs(v) for v in res) < 1e-9
+        assert p.gamma_rad < 0
