@@ -66,7 +66,7 @@ def main() -> None:
     batch = best_of(lambda: solve_batch(cessna, spec, x_cm=batch_x), 3) / batch_x.size
     sweep_x = np.linspace(-0.3, 0.3, 10_000)
     sweep = best_of(lambda: full_sweep(cessna, spec, sweep_x), 3)
-    print(f"one trim (Cessna, level flight at 100 hp), single call: {single * 1e3:8.3f} ms")
+    print(f"one trim (Cessna, level flight at 100 hp), single call: {single * 1e3:8.3f} ms   (goal well under 1 ms)")
     print(f"one trim, amortised in a batch of 1000 conditions:      {batch * 1e3:8.3f} ms")
     print(f"sweep-cm core, 10 000 x_cm points with full trim:       {sweep:8.3f} s   (goal < 1 s)")
     js = jsbsim_trim_seconds()

@@ -17,6 +17,7 @@ def trim(
     elevator: options.ElevatorOpt = None,
     gamma: options.GammaOpt = None,
     x_cm: options.XcmOpt = None,
+    z_cm: options.ZcmOpt = None,
     moment: options.MomentOpt = options.Moment.approx,
     altitude: options.AltitudeOpt = None,
     density: options.DensityOpt = None,
@@ -40,7 +41,7 @@ def trim(
 
         aerotool trim cessna182 --speed 120kt --gamma 3
     """
-    ac, h_ft = common.load(aircraft, sets, x_cm, None, altitude, density)
+    ac, h_ft = common.load(aircraft, sets, x_cm, z_cm, altitude, density)
     spec = trim_spec(ac, TrimOptions(throttle, speed, glide, elevator, gamma, moment))
     result = solve_trim(ac, spec, h_ft)
     from aerotool.output import trim_view

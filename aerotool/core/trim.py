@@ -25,21 +25,21 @@ from aerotool.core.aircraft import Aircraft
 from aerotool.core.dynamics import trim_residuals
 from aerotool.core.trim_spec import TrimSpec
 
-DEG = math.pi / 180.0
+RAD_PER_DEG = math.pi / 180.0
 
-ALPHA_DOMAIN_RAD = (-20.0 * DEG, 40.0 * DEG)
+ALPHA_DOMAIN_RAD = (-20.0 * RAD_PER_DEG, 40.0 * RAD_PER_DEG)
 """Angles of attack searched for trims (rad). Outside the file's limits they are warned about."""
-ELEVATOR_DOMAIN_RAD = (-60.0 * DEG, 60.0 * DEG)
+ELEVATOR_DOMAIN_RAD = (-60.0 * RAD_PER_DEG, 60.0 * RAD_PER_DEG)
 SPEED_DOMAIN_FT_S = (1.0, 1000.0)
 """Speeds searched (ft/s): up to about Mach 0.9 at sea level; the aerodynamic model is
 incompressible, so equilibria beyond it (a vertical dive at Mach 1.7) are not physical."""
-GAMMA_DOMAIN_RAD = 60.0 * DEG
-STEEP_PATH_RAD = 30.0 * DEG
+GAMMA_DOMAIN_RAD = 60.0 * RAD_PER_DEG
+STEEP_PATH_RAD = 30.0 * RAD_PER_DEG
 """|gamma| above which a trim is warned about as steep."""
 MACH_08_FT_S = 0.8 * 1116.4
 """Mach 0.8 at sea level (ft/s), above which a trim is warned about."""
 """|gamma| searched: steeper equilibria are outside the conditions the data describe."""
-ALPHA_GRID_RAD = np.arange(-20.0, 40.0 + 1e-9, 0.5) * DEG
+ALPHA_GRID_RAD = np.arange(-20.0, 40.0 + 1e-9, 0.5) * RAD_PER_DEG
 """The alpha grid on which trims are bracketed before Newton's method refines them."""
 
 RESIDUAL_TOL = 1e-9
@@ -49,7 +49,7 @@ MAX_ITER = 60
 GUESS_SWEEPS = 4
 SUBDIVISIONS = 12
 REFINEMENTS = 2
-POLISH_STEPS = 3
+POLISH_STEPS = 2
 
 
 @dataclass(frozen=True)
@@ -292,7 +292,7 @@ def _starts(ac: Aircraft, spec: TrimSpec, fixed: dict[str, NDArray], rho: float,
 
 def _fallback_start(ac: Aircraft, spec: TrimSpec, fixed: dict[str, NDArray], rho: float, x_cm: NDArray) -> NDArray:
     """A finite start (alpha 5 deg, guessed unknowns, 100 ft/s) for a row with no usable grid point."""
-    u, _ = _guess(ac, spec, np.array([[5.0 * DEG]]), fixed, rho, x_cm)
+    u, _ = _guess(ac, spec, np.array([[5.0 * RAD_PER_DEG]]), fixed, rho, x_cm)
     defaults = {"V": 100.0, "gamma": 0.0, "elevator": 0.0, "throttle": 0.0}
     for i, name in enumerate(spec.unknowns, start=1):
         u[..., i] = np.where(np.isfinite(u[..., i]), u[..., i], defaults[name])

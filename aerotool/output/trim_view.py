@@ -9,13 +9,15 @@ from aerotool.core.trim import TrimPoint, TrimResult
 from aerotool.output.tables import fmt, print_tables, table
 
 DEG = 180.0 / math.pi
+KT_PER_FT_S = 0.3048 * 3600.0 / 1852.0
+"""Knots per ft/s (1 kt = 1852 m/h)."""
 
 
 def point_record(p: TrimPoint) -> dict[str, Any]:
     """One equilibrium with unit-carrying keys."""
     return {
         "V_ft_s": p.V_ft_s,
-        "V_kt": p.V_ft_s * 0.3048 * 3600.0 / 1852.0,
+        "V_kt": p.V_ft_s * KT_PER_FT_S,
         "alpha_deg": p.alpha_rad * DEG,
         "gamma_deg": p.gamma_rad * DEG,
         "theta_deg": p.theta_rad * DEG,
@@ -58,7 +60,7 @@ def trim_table(r: TrimResult) -> None:
 
     rows = [
         [mark("V", "airspeed V [ft/s]")] + [fmt(p.V_ft_s, 5) for p in points],
-        ["airspeed V [kt]"] + [fmt(p.V_ft_s * 0.3048 * 3600 / 1852, 4) for p in points],
+        ["airspeed V [kt]"] + [fmt(p.V_ft_s * KT_PER_FT_S, 4) for p in points],
         [mark("alpha", "angle of attack alpha [deg]")] + [fmt(p.alpha_rad * DEG) for p in points],
         [mark("gamma", "flight-path angle gamma [deg]")] + [fmt(p.gamma_rad * DEG) for p in points],
         ["pitch angle theta [deg]"] + [fmt(p.theta_rad * DEG) for p in points],

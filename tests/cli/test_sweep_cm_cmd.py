@@ -42,11 +42,15 @@ def test_no_trim_at_the_neutral_point_is_a_gap_not_a_spike(tmp_path):
     assert (tmp_path / "s.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_full_sweep_rows_equal_single_trims():
+def test_full_sweep_rows_equal_single_trims(transport, steady_equations):
     r = runner.invoke(app, ["sweep-cm", "transport", "--x-cm", "-0.3,-0.25,0", "--throttle", "0.3", "--json"])
     assert r.exit_code == 0
     rows = json.loads(r.stdout)["rows"]
     for row in rows:
+        # each row solves (4.17), written independently in conftest, at its own cg
+        res = steady_equations(transport.with_cm(row["x_cm"]), row["V_ft_s"], np.radians(row["alpha_deg"]),
+                               np.radians(row["gamma_deg"]), np.radians(row["elevator_deg"]), row["throttle"])
+        assert max(abs(v) for v in res) < 1e-6  # degrees in JSON round-trip: ~1e-13 relative
         t = json.loads(runner.invoke(app, ["trim", "transport", "--x-cm", str(row["x_cm"]), "--throttle", "0.3",
                                            "--json"]).stdout)
         assert row["V_ft_s"] == pytest.approx(t["V_ft_s"], rel=1e-12)
