@@ -247,12 +247,21 @@ def _starts(ac: Aircraft, spec: TrimSpec, fixed: dict[str, NDArray], rho: float,
         first = np.sort(pos, axis=1)[:, :per_condition]
         has = first < m
         j = np.minimum(first, m - 2)
-        # refine each bracket on a finer grid inside it (twice), all brackets in one call
         a0 = ALPHA_GRID_RAD[j]
         width = ALPHA_GRID_RAD[1] - ALPHA_GRID_RAD[0]
         r0 = np.take_along_axis(red, j, axis=1)
         frac = np.linspace(0.0, 1.0, SUBDIVISIONS + 1)
-        for _ in range(REFINEMENTS):
+        # Where every condition has at most one bracket, Newton's method starts well from
+        # the linear interpolation inside it. Where a condition has several, neighbouring
+        # roots may share a hump of the reduced residual and an interpolated start can lead
+        # to the wrong one: refine the brackets on a finer grid inside them (twice), all
+        # brackets in one call.
+        refine = bool((has.sum(axis=1) > 1).any())
+        if not refine:
+            w = np.where(has, r0 / (r0 - np.take_along_axis(red, j + 1, axis=1)), 0.0)[..., None]
+            u0 = np.take_along_axis(u, j[..., None], axis=1)
+            sc = u0 + w * (np.take_along_axis(u, (j + 1)[..., None], axis=1) - u0)
+        for _ in range(REFINEMENTS if refine else 0):
             sub = a0[..., None] + width * frac
             with np.errstate(all="ignore"):
                 _, rs = _guess(ac, spec, sub.reshape(n, -1), fixed, rho, x_cm, branch)
@@ -262,8 +271,9 @@ def _starts(ac: Aircraft, spec: TrimSpec, fixed: dict[str, NDArray], rho: float,
             a0 = np.take_along_axis(sub, k[..., None], axis=-1)[..., 0]
             r0 = np.take_along_axis(rs, k[..., None], axis=-1)[..., 0]
             width = width / SUBDIVISIONS
-        with np.errstate(all="ignore"):
-            sc, _ = _guess(ac, spec, a0 + 0.5 * width, fixed, rho, x_cm, branch)
+        if refine:
+            with np.errstate(all="ignore"):
+                sc, _ = _guess(ac, spec, a0 + 0.5 * width, fixed, rho, x_cm, branch)
         sc = np.where(has[..., None], sc, np.nan)
         # a pair of roots closer than the grid spacing shows no sign change, only a dip of
         # |reduced| towards zero: start from both neighbours of such a local minimum
