@@ -391,6 +391,10 @@ def simulate(
 
     for w in (*(tr.trim.warnings if tr.trim is not None else ()), *tr.warnings):
         warn(w)
+    undisturbed = not (perturb or elevator_input or throttle_input or schedule)
+    if tr.trim is not None and tr.trim.static_margin < 0 and undisturbed:
+        warn("the run starts exactly at a statically unstable trim and nothing disturbs it, so it stays there; "
+             "add --perturb alpha=0.1 (or an input) to see it diverge")
     stop = tr.stopped
     if stop is not None:
         (warn if stop.left_model else info)(stop.message)

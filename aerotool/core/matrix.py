@@ -131,8 +131,14 @@ def analyze_matrix(values: ArrayLike) -> MatrixAnalysis:
             inverse_exact = tuple(tuple(r) for r in inv_f)
     else:
         rank = int(np.linalg.matrix_rank(a))
-        det = float(np.linalg.det(a)) if square else None
-        inverse = np.linalg.solve(a, np.eye(n)) if square and rank == n else None
+        try:
+            with np.errstate(all="raise"):
+                det = float(np.linalg.det(a)) if square else None
+                inverse = np.linalg.solve(a, np.eye(n)) if square and rank == n else None
+        except FloatingPointError:
+            raise InputError("the matrix entries are too large or too small for floating point "
+                             "(the determinant or the inverse overflows); expected entries within about "
+                             "1e-150 .. 1e150") from None
         if square and rank < n:
             det = 0.0  # the computed value is rounding noise of an exactly singular matrix
     invertible = square and rank == n

@@ -316,7 +316,7 @@ def sample_times(duration_s: float, dt_s: float) -> NDArray:
     n = math.floor(duration_s / dt_s + 1e-9)
     if n + 1 > MAX_SAMPLES:
         raise InputError(f"--dt: {n + 1} samples is more than {MAX_SAMPLES}; use a larger --dt or a shorter run")
-    t = dt_s * np.arange(n + 1)
+    t = np.round(dt_s * np.arange(n + 1), 12)  # 0.30000000000000004 -> 0.3 in the CSV
     if duration_s - t[-1] > 1e-9 * duration_s:
         t = np.append(t, duration_s)
     else:
@@ -335,6 +335,10 @@ def _starting_point(ac: Aircraft, start: TrimStart | StateStart,
     return y0, start.elevator_rad, start.throttle, None
 
 
+V_MAX_START_FT_S = 3500.0
+"""Largest starting airspeed accepted (ft/s)."""
+
+
 def _check_start(ac: Aircraft, y0: NDArray) -> None:
     if y0.shape != (6,) or not np.all(np.isfinite(y0)):
         raise InputError("the starting state must be six finite numbers (V, alpha, theta, q, p, h)")
@@ -344,6 +348,9 @@ def _check_start(ac: Aircraft, y0: NDArray) -> None:
         raise InputError(f"the starting alpha = {y0[1] / DEG:g} deg is beyond ±{ALPHA_MAX_RAD / DEG:g} deg")
     if not y0[5] > 0:
         raise InputError(f"the starting height h = {y0[5]:g} ft must be above the ground (h > 0)")
+    if not y0[0] < V_MAX_START_FT_S:
+        raise InputError(f"the starting airspeed V = {y0[0]:g} ft/s is beyond {V_MAX_START_FT_S:g} ft/s "
+                         "(about Mach 3): the low-speed model does not apply")
     if ac.atmosphere.model == "isa" and not y0[5] < ISA_CEILING_FT:
         raise InputError(f"the starting height h = {y0[5]:g} ft is above the ISA model ({ISA_CEILING_FT:g} ft)")
 

@@ -260,6 +260,12 @@ def build_aircraft(tree: Raw) -> Aircraft:
                     "aero.CL_alpha")
     if aero.k < 0:
         raise _fail(_section(top, "aero", tree)["k"], "must not be negative (drag polar)", "aero.k")
+    rho, mass_slug = environment["density"], mass["weight"] / environment["gravity"]
+    if not mass_slug + rho * geometry["wing_area"] * geometry["chord"] * aero.CL_alphadot / 4.0 > 0:
+        # the alpha-dot equation (4.16 with 4.8): alpha' (m V + qbar S cbar CL_alphadot / 2V) = ...,
+        # i.e. V (m + rho S cbar CL_alphadot / 4): it must not vanish or change sign
+        raise _fail(_section(top, "aero", tree)["CL_alphadot"], "is so negative that the alpha-dot equation "
+                    "becomes singular: m + rho S cbar CL_alphadot / 4 must be positive", "aero.CL_alphadot")
     if prop.get("efficiency", 1.0) > 1.0:
         raise _fail(prop_section["efficiency"], "must be at most 1", "propulsion.efficiency")
 

@@ -117,3 +117,13 @@ def test_bad_matrix_text_exit_2(args: list[str], needle: str) -> None:
     assert len(lines) == 1 and needle in lines[0], result.stderr
     if "entry" in needle or "row" in needle or "empty" in needle:
         assert "expected" in lines[0]
+
+
+def test_overflowing_entries_exit_2_without_a_warning() -> None:
+    from typer.testing import CliRunner
+
+    from aerotool.cli.app import app
+
+    r = CliRunner().invoke(app, ["matrix", "1e308 1e308; 1e308 -1e308"])
+    assert r.exit_code == 2
+    assert r.stderr.count("\n") == 1 and "RuntimeWarning" not in r.stderr and "overflows" in r.stderr

@@ -261,3 +261,18 @@ def test_help_documents_the_input_syntax() -> None:
     text = ok(run("simulate", "--help")).stdout
     for fragment in ("step:AMP@T", "pulse:AMP@T,WIDTH", "doublet:AMP@T,WIDTH", "--schedule", "--pivot"):
         assert fragment in text
+
+
+def test_singular_alphadot_equation_and_absurd_start_exit_2() -> None:
+    """m + rho S cbar CL_alphadot / 4 <= 0 makes (4.16)'s alpha-dot equation singular:
+    for the Cessna m = 2650/32.2 = 82.3 slug, rho S cbar / 4 = 0.5067 slug, so CL_alphadot = -200 is."""
+    assert 2650 / 32.2 + 2.377e-3 * 174 * 4.9 * -200 / 4 < 0
+    r = run("simulate", "cessna182", "--throttle", "100", "--set", "aero.CL_alphadot=-200")
+    assert r.exit_code == 2 and "CL_alphadot" in r.stderr and r.stderr.count("\n") == 1
+    r = run("simulate", "cessna182", "--throttle", "100", "--perturb", "V=1e300")
+    assert r.exit_code == 2 and r.stderr.count("\n") == 1
+
+
+def test_undisturbed_unstable_trim_is_pointed_out() -> None:
+    r = run("simulate", "transport", "--x-cm", "-0.3", "--throttle", "0.3", "--duration", "5")
+    assert r.exit_code == 0 and "--perturb" in r.stderr

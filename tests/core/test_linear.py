@@ -309,7 +309,7 @@ def test_transport_dynamic_boundary_near_but_not_at_the_neutral_point(transport)
     s = stability_sweep(transport, TRANSPORT_LEVEL, xs)
     b = s.boundary_x_cm
     assert math.isfinite(b)
-    assert 1e-3 < b - X_NP_TRANSPORT < 0.03  # a little forward of x_np (M_V < 0)
+    assert 1e-3 < b - X_NP_TRANSPORT < 0.03  # a little forward of x_np (speed-dependent pitching moment)
     # both sides, with independent finite-difference Jacobians of single-point trims
     assert fd_max_real(transport.with_cm(b + 1e-4), TRANSPORT_LEVEL) < 0
     assert fd_max_real(transport.with_cm(b - 1e-4), TRANSPORT_LEVEL) > 0
