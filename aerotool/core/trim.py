@@ -381,36 +381,38 @@ def _newton_rows(
 ) -> tuple[NDArray, NDArray]:
     """Damped Newton on stacked 3-by-3 systems, each row with its own fixed parameters.
 
-    The Jacobian is exact by complex step (J[:, :, j] = Im f(u + i h e_j) / h); a step is
-    halved until the scaled residual norm decreases and the iterate stays in the domain.
-    Rows stop when converged (|r| <= RESIDUAL_TOL * scale) or stalled.
+    The Jacobian is exact by complex step (J[:, :, j] = Im f(u + i h e_j) / h), and the
+    same three complex evaluations give the residual (their real part, exact to O(h^2)),
+    so every trial point costs one call and an accepted trial already carries the next
+    Jacobian. A step is halved until the scaled residual norm decreases and the iterate
+    stays in the domain. Rows stop when converged (|r| <= RESIDUAL_TOL * scale, then
+    POLISH_STEPS more steps) or stalled.
     """
     current = {"rows": index}
-
-    def residual(u: NDArray) -> NDArray:
-        rows = current["rows"]
-        reps = u.shape[0] // rows.size
-        return residual_rows(u, np.repeat(rows, reps) if reps > 1 else rows)
-
-    u = u0.copy()
-    r = np.empty_like(u)
-    active = np.isfinite(u).all(axis=-1)
-    polished = np.zeros(u.shape[0], dtype=int)
     h = 1e-30
     eye = np.eye(3)
+
+    def evaluate(x: NDArray) -> tuple[NDArray, NDArray]:
+        rows = current["rows"]
+        xc = (x[:, None, :] + 1j * h * eye[None, :, :]).reshape(-1, 3)
+        f = residual_rows(xc, np.repeat(rows, 3)).reshape(x.shape[0], 3, 3)
+        return f[:, 0, :].real, f.imag.transpose(0, 2, 1) / h
+
+    u = u0.copy()
+    r = np.full_like(u, np.nan)
+    jac = np.zeros((u.shape[0], 3, 3))
+    active = np.isfinite(u).all(axis=-1)
+    polished = np.zeros(u.shape[0], dtype=int)
     with np.errstate(all="ignore"):
-        r[:] = np.nan
         current["rows"] = index[active]
-        r[active] = residual(u[active])
+        r[active], jac[active] = evaluate(u[active])
         for _ in range(MAX_ITER):
             idx = np.nonzero(active)[0]
             if idx.size == 0:
                 break
-            current["rows"] = index[idx]
             x = u[idx]
             rx = r[idx]
-            xc = x[:, None, :] + 1j * h * eye[None, :, :]
-            J = residual(xc.reshape(-1, 3)).imag.reshape(idx.size, 3, 3).transpose(0, 2, 1) / h
+            J = jac[idx]
             singular = ~np.isfinite(J).all(axis=(1, 2))
             J[singular] = eye
             det = np.linalg.det(J / scale[None, :, None])
@@ -420,20 +422,21 @@ def _newton_rows(
             norm0 = np.linalg.norm(rx / scale, axis=-1)
             lam = 1.0
             accepted = np.zeros(idx.size, dtype=bool)
-            new_x = x.copy()
-            new_r = rx.copy()
+            new_x, new_r, new_j = x.copy(), rx.copy(), J.copy()
             todo = np.arange(idx.size)
             for _ in range(14):
                 trial = x[todo] + lam * step[todo]
                 ok = valid(trial)
                 rt = np.full_like(trial, np.inf)
+                jt = np.zeros((todo.size, 3, 3))
                 if ok.any():
                     current["rows"] = index[idx[todo[ok]]]
-                    rt[ok] = residual(trial[ok])
+                    rt[ok], jt[ok] = evaluate(trial[ok])
                 nt = np.linalg.norm(rt / scale, axis=-1)
                 take = np.isfinite(nt) & (nt <= norm0[todo] * (1 - 1e-4 * lam))
                 new_x[todo[take]] = trial[take]
                 new_r[todo[take]] = rt[take]
+                new_j[todo[take]] = jt[take]
                 accepted[todo[take]] = True
                 todo = todo[~take]
                 if todo.size == 0:
@@ -441,6 +444,7 @@ def _newton_rows(
                 lam *= 0.5
             u[idx] = new_x
             r[idx] = new_r
+            jac[idx] = new_j
             converged = (np.abs(new_r) <= RESIDUAL_TOL * scale).all(axis=-1)
             polished[idx] += converged
             # past convergence, keep stepping down to the rounding floor (a step that no
