@@ -291,7 +291,9 @@ def pivot_tables(r: PivotRun) -> None:
              f"alpha0 = {r.alpha0_rad * DEG:.4g} deg")
     caption = (f"x = pivot O, + forward of R; aerodynamic centre x_ac = {r.x_ac:.4f} cbar. O ahead of it "
                "oscillates about alpha_e (CM(alpha_e) = 0), behind it diverges, at it is neutral (no restoring "
-               f"moment: alpha drifts). J = {r.J_slug_ft2:.4g} slug*ft^2, density {r.rho_slug_ft3:.5g} slug/ft^3, "
+               f"moment: alpha drifts). The verdict is the stiffness sign of (3.36); the run shows it: the "
+               "simulated period and damping below, the time |alpha| reached 90 deg. "
+               f"J = {r.J_slug_ft2:.4g} slug*ft^2, density {r.rho_slug_ft3:.5g} slug/ft^3, "
                f"t = 0 .. {r.duration_s:g} s.")
     out = [_left(table(title, ["x\n[cbar]", "alpha_e\n[deg]", "CMa_O\n[1/rad]", "x - x_ac\n[cbar]", "verdict",
                                 "|alpha| = 90\ndeg at [s]"], rows, caption=caption), 4)]
