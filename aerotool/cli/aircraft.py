@@ -6,7 +6,12 @@ import typer
 
 from aerotool.cli import options
 
-app = typer.Typer(help="List, show and validate aircraft files.", no_args_is_help=True)
+app = typer.Typer(
+    help="List, show and validate aircraft files.",
+    epilog="Examples:  aerotool aircraft list  |  aerotool aircraft show transport  |  "
+    "aerotool aircraft validate my_plane.yaml",
+    no_args_is_help=True,
+)
 
 
 @app.command("list")

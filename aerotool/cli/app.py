@@ -104,6 +104,11 @@ app = typer.Typer(
     cls=_Boundary,
     help="Longitudinal flight dynamics from the shell: coefficients, neutral point, trim, "
     "cg sweeps, simulation and linear models on an aircraft YAML file.",
+    epilog="Examples:  aerotool aircraft list  |  aerotool neutral-point cessna182  |  "
+    "aerotool trim cessna182 --throttle 100  |  aerotool sweep-cm cessna182 --x-cm -0.3:0.3:0.01 --png sweep.png  "
+    "|  aerotool simulate cessna182 --throttle 100 --png flight/  |  aerotool linearize transport --x-cm -0.25 "
+    "--throttle 0.3 --json.  AIRCRAFT is a YAML file or a bundled name; angles are degrees and speeds ft/s "
+    "unless a unit is written (0.02rad, 90kt).",
     no_args_is_help=True,
     pretty_exceptions_enable=False,
     add_completion=False,

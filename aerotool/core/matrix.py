@@ -121,6 +121,9 @@ def analyze_matrix(values: ArrayLike) -> MatrixAnalysis:
     cond = None
     if square:
         w = np.linalg.eigvals(a)
+        # rounding noise around an exact zero (e.g. 9.8e-17 for an integer singular matrix)
+        tiny = 1e-12 * max(float(np.abs(a).max()), 1.0)
+        w = np.where(np.abs(w.real) < tiny, 0.0, w.real) + 1j * np.where(np.abs(w.imag) < tiny, 0.0, w.imag)
         eig = w[np.lexsort((w.imag, w.real))].astype(complex)
     inverse_exact = None
     if exact:

@@ -48,6 +48,7 @@ class TrimSpec:
         InputError
             Contradictory or too many/few fixed quantities.
         """
+        throttle_option = "--glide" if glide else "--throttle"
         if glide:
             if throttle is not None:
                 raise InputError("--glide means throttle 0; do not give --throttle with it")
@@ -60,7 +61,7 @@ class TrimSpec:
             gamma_rad = 0.0
             fixed.append("gamma")
         if len(fixed) != 2:
-            names = {"V": "--speed", "gamma": "--gamma", "elevator": "--elevator", "throttle": "--throttle/--glide"}
+            names = {"V": "--speed", "gamma": "--gamma", "elevator": "--elevator", "throttle": throttle_option}
             got = ", ".join(names[k] for k in fixed) or "nothing"
             raise InputError(
                 "trim fixes two of --speed, --gamma, --elevator, --throttle (or one of --speed, "

@@ -50,6 +50,8 @@ def check_writable(path: Path, option: str) -> None:
         raise InputError(f"{option} {path}: folder {parent} does not exist")
     if not os.access(parent, os.W_OK):
         raise InputError(f"{option} {path}: folder {parent} is not writable")
+    if option == "--png" and path.suffix.lower() != ".png":
+        raise InputError(f"{option} {path}: expected a file name ending in .png (the plots are PNG images)")
 
 
 def write_atomic(path: Path, data: bytes) -> None:

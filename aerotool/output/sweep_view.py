@@ -11,7 +11,7 @@ import numpy as np
 from aerotool.core.linear import StabilitySweep
 from aerotool.core.sweep import CmSweep
 from aerotool.core.trim_spec import TrimSpec
-from aerotool.output.tables import fmt, print_tables, table
+from aerotool.output.tables import fmt, print_tables, subset, table
 
 DEG = 180.0 / math.pi
 
@@ -65,7 +65,7 @@ def sweep_table(s: CmSweep, stab: StabilitySweep | None = None, most_rows: int =
     column is in the CSV/JSON).
     """
     n = s.x_cm.size
-    idx = np.arange(n) if n <= most_rows else np.unique(np.linspace(0, n - 1, most_rows).round().astype(int))
+    idx = subset(s.x_cm, most_rows)
     headers = ["x_cm [cbar]", "margin [cbar]", "alpha [deg]", "CL", "CD", "L/D"]
     columns = {"V": ("V [ft/s]", lambda i: fmt(float(s.V_ft_s[i]), 5)),
                "gamma": ("gamma [deg]", lambda i: fmt(float(s.gamma_rad[i]) * DEG)),

@@ -92,15 +92,24 @@ def neutral_point_table(r: NeutralPoint) -> None:
     print_tables(head, margins)
 
 
-def _subset(n: int, most: int) -> np.ndarray:
+def subset(values: np.ndarray, most: int) -> np.ndarray:
+    """Indices of at most `most` evenly spaced rows, including the value nearest 0.
+
+    So a table of alpha from -5 to 20 deg shows -5, -3, ..., 0, 2, ... rather than rows
+    picked by rounding, and the row at alpha = 0 (or x = 0) is always there.
+    """
+    n = values.size
     if n <= most:
         return np.arange(n)
-    return np.unique(np.linspace(0, n - 1, most).round().astype(int))
+    k = -(-n // most)  # ceil
+    anchor = int(np.nanargmin(np.abs(values))) if np.isfinite(values).any() else 0
+    idx = np.arange(anchor % k, n, k)
+    return idx[:most] if idx.size > most else idx
 
 
 def coefficient_tables(t: CoefficientTable, most_rows: int = 15) -> None:
-    """A readable subset of alphas: the curves, then CM about each point."""
-    idx = _subset(t.alpha_rad.size, most_rows)
+    """A readable subset of alphas: the curves, then CM about each point, exact and approximate."""
+    idx = subset(t.alpha_rad, most_rows)
     shown = f"{idx.size} of {t.alpha_rad.size} alphas shown; --csv or --json for all"
     curves = table(
         f"{t.aircraft}: static coefficients (elevator {fmt(t.elevator_rad * DEG)} deg)",
@@ -110,19 +119,18 @@ def coefficient_tables(t: CoefficientTable, most_rows: int = 15) -> None:
              fmt(t.CZ[i]), fmt(t.CM_R[i]), fmt(t.x_cp[i]), fmt(t.CMalpha_cp[i])]
             for i in idx
         ],
-        caption=shown,
+        caption=shown + "; x_cp: centre of pressure, + fwd of R; CMalpha_cp: CM_alpha about it",
+        compact=True,
     )
-    headers = ["alpha [deg]"]
-    for x, z in zip(t.x, t.z):
-        where = f"x={fmt(x)}" + (f",z={fmt(z)}" if z != 0 else "")
-        headers += [f"CM exact {where}", f"CM approx {where}"]
-    moments = table(
-        "pitching moment about x (fraction of cbar, + fwd of R): exact (3.17) and approximate (3.20)",
-        headers,
-        [
-            [fmt(t.alpha_rad[i] * DEG)]
-            + [v for j in range(t.x.size) for v in (fmt(t.CM_exact[j, i]), fmt(t.CM_approx[j, i]))]
-            for i in idx
-        ],
-    )
-    print_tables(curves, moments)
+    points = [f"x={x:.6g}" + (f",z={z:.6g}" if z != 0 else "") for x, z in zip(t.x, t.z)]
+    moments = [
+        table(
+            f"{how} about x",
+            ["alpha [deg]", *points],
+            [[fmt(t.alpha_rad[i] * DEG)] + [fmt(cm[j, i]) for j in range(t.x.size)] for i in idx],
+            caption="x: fraction of cbar, + fwd of R",
+            compact=True,
+        )
+        for how, cm in (("CM exact (3.17)", t.CM_exact), ("CM approx = CM_R - CL x (3.20)", t.CM_approx))
+    ]
+    print_tables(curves, *moments)

@@ -264,7 +264,7 @@ def test_terminal_table() -> None:
     assert "Transport" in out
     for word in ("alpha [deg]", "CL", "CD", "x_cp [cbar]", "CMalpha_cp [1/rad]", "CM exact", "CM approx"):
         assert word in out, word
-    assert "15 of 51 alphas shown" in out  # a readable subset of the default grid
+    assert "13 of 51 alphas shown" in out  # a readable subset of the default grid, every 2 deg
     assert result.stderr == ""
 
 
@@ -272,7 +272,7 @@ def test_terminal_table_values() -> None:
     """The alpha = 0 row of the transport: CL = CL0 = 0.2, x_cp = CM0/CL0 = 0.25."""
     result = run("transport", "--alpha", "-2:2:1", "--x-cm", "0.25")
     assert result.exit_code == 0, result.stderr
-    rows = [[c.strip() for c in line.split("│")[1:-1]] for line in result.stdout.splitlines() if "│" in line]
+    rows = [line.split() for line in result.stdout.splitlines()]
     zero = [r for r in rows if r and r[0] == "0"]
     assert zero, result.stdout
     assert zero[0][1] == "0.2000" and "0.2500" in zero[0]

@@ -107,3 +107,9 @@ def test_no_runtime_warnings_leak_to_stderr():
     r = run("trim", "cessna182", "--speed", "150", "--elevator", "0")
     assert r.exit_code == 1
     assert "RuntimeWarning" not in r.stderr and r.stderr.count("\n") == 1
+
+
+def test_png_name_must_end_in_png(tmp_path):
+    target = tmp_path / "sheet.jpg"
+    r = run("coeffs", "cessna182", "--png", str(target))
+    assert r.exit_code == 2 and ".png" in r.stderr and not target.exists()
