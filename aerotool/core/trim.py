@@ -50,6 +50,9 @@ GUESS_SWEEPS = 4
 SUBDIVISIONS = 12
 REFINEMENTS = 2
 POLISH_STEPS = 2
+ROUNDING_FLOOR = 1e-14
+"""Scaled residual at which a converged row stops polishing (rounding level), and at
+most 1e-10 lb (lb*ft): the equations' own units, as the tests require 1e-9 there."""
 
 
 @dataclass(frozen=True)
@@ -293,8 +296,9 @@ def _starts(ac: Aircraft, spec: TrimSpec, fixed: dict[str, NDArray], rho: float,
         # the closest-approach start only runs where no bracket was found
         closest = np.argmin(mag, axis=1)
         fallback = np.take_along_axis(u, closest[:, None, None], axis=1)
-        with np.errstate(all="ignore"):
-            fallback = np.where(np.isfinite(fallback), fallback, _fallback_start(ac, spec, fixed, rho, x_cm))
+        if not np.isfinite(fallback).all():
+            with np.errstate(all="ignore"):
+                fallback = np.where(np.isfinite(fallback), fallback, _fallback_start(ac, spec, fixed, rho, x_cm))
         fallback = np.where(has.any(axis=1)[:, None, None], np.nan, fallback)
         starts.append(np.concatenate([sc, fallback], axis=1))
     return np.concatenate(starts, axis=1)
@@ -448,8 +452,9 @@ def _newton_rows(
             converged = (np.abs(new_r) <= RESIDUAL_TOL * scale).all(axis=-1)
             polished[idx] += converged
             # past convergence, keep stepping down to the rounding floor (a step that no
-            # longer lowers the residual is refused and ends the row)
-            active[idx[(polished[idx] > POLISH_STEPS) | ~accepted | singular]] = False
+            # longer lowers the residual is refused and ends the row; so does reaching it)
+            at_floor = (np.abs(new_r) <= np.minimum(ROUNDING_FLOOR * scale, 1e-10)).all(axis=-1)
+            active[idx[(polished[idx] > POLISH_STEPS) | at_floor | ~accepted | singular]] = False
     return u, r
 
 
