@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import sys
+from collections.abc import Callable
 from typing import Annotated
 
 import typer
@@ -127,7 +128,7 @@ def sweep_cm(
         sweep_view.sweep_table(result, stab)
 
 
-def _progress_bar():  # type: ignore[no-untyped-def]
+def _progress_bar() -> Callable[[int, int], None] | None:
     """A progress callback on stderr, only when stderr is a terminal."""
     if not sys.stderr.isatty():
         return None

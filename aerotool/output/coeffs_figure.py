@@ -1,6 +1,6 @@
 """``coeffs --png``: one sheet with the coefficient plots of exercises 14 and 16 (a)-(k).
 
-matplotlib is imported inside :func:`save_coefficient_sheet` only, so commands that do
+matplotlib is imported inside :func:`render_coefficient_sheet` only, so commands that do
 not plot never pay for it. The object-oriented ``Figure`` API with the Agg canvas is used:
 no pyplot, no global backend state, no display needed.
 """
@@ -9,14 +9,12 @@ from __future__ import annotations
 
 import io
 import math
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from aerotool.core.results import CoefficientTable
-from aerotool.output.files import write_atomic
 from aerotool.output.records import x_label
 
 DEG = 180.0 / math.pi
@@ -84,11 +82,6 @@ def _style(ax: Any, title: str, xlabel: str, ylabel: str) -> None:
     ax.grid(True, alpha=0.35)
 
 
-def save_coefficient_sheet(table: CoefficientTable, path: Path) -> None:
-    """Render the sheet (see :func:`render_coefficient_sheet`) and write it atomically."""
-    write_atomic(path, render_coefficient_sheet(table))
-
-
 def render_coefficient_sheet(table: CoefficientTable) -> bytes:
     """The coefficient sheet of `table` as PNG bytes.
 
@@ -102,8 +95,11 @@ def render_coefficient_sheet(table: CoefficientTable) -> bytes:
     ----------
     table : CoefficientTable
         The curves to plot (from :func:`aerotool.core.curves.coefficient_table`).
-    path : Path
-        The PNG file to write. Nothing is written if rendering fails.
+
+    Returns
+    -------
+    bytes
+        The PNG; the caller writes it (atomically) once every output is rendered.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure

@@ -16,6 +16,7 @@ from typing import Any
 
 from aerotool.core.linear import LinearModel, Mode
 from aerotool.output.files import write_atomic
+from aerotool.output.linear_view import amplitude_time
 from aerotool.output.tables import fmt
 
 DEG = 180.0 / math.pi
@@ -31,12 +32,8 @@ def _label(m: Mode) -> str:
         t = "neutral"
     else:
         t = f"1/|λ| = {fmt(m.time_constant_s, 3)} s"
-    if math.isfinite(m.t_half_s):
-        amp = f"t_half {fmt(m.t_half_s, 3)} s"
-    elif math.isfinite(m.t_double_s):
-        amp = f"t_double {fmt(m.t_double_s, 3)} s"
-    else:
-        amp = ""
+    when = amplitude_time(m)
+    amp = "" if when is None else f"t_{when[0]} {fmt(when[1], 3)} s"
     z = f", ζ = {fmt(m.zeta, 3)}" if m.kind == "oscillatory" else ""
     lines = [m.name, f"ωn = {fmt(m.wn_rad_s, 3)} rad/s{z}", t + (f", {amp}" if amp else "")]
     return "\n".join(lines)

@@ -104,16 +104,21 @@ def _trim_words(m: LinearModel) -> str:
             f"x_cm = {fmt(m.trim.x_cm)} cbar")
 
 
+def amplitude_time(mo: Mode) -> tuple[str, float] | None:
+    """("half", t_half_s) or ("double", t_double_s) of a mode; None for a neutral one."""
+    if math.isfinite(mo.t_half_s):
+        return "half", mo.t_half_s
+    if math.isfinite(mo.t_double_s):
+        return "double", mo.t_double_s
+    return None
+
+
 def mode_rows(modes: Sequence[Mode]) -> list[list[str]]:
     """Rows of the modes table."""
     rows = []
     for mo in modes:
-        if math.isfinite(mo.t_half_s):
-            time = f"half {sig(mo.t_half_s)}"
-        elif math.isfinite(mo.t_double_s):
-            time = f"double {sig(mo.t_double_s)}"
-        else:
-            time = "neutral"
+        amp = amplitude_time(mo)
+        time = "neutral" if amp is None else f"{amp[0]} {sig(amp[1])}"
         rows.append([mo.name, _eig_text(mo.eigenvalue), sig(mo.wn_rad_s), sig(mo.zeta, 3), sig(mo.period_s), time])
     return rows
 

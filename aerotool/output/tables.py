@@ -14,12 +14,18 @@ from aerotool.output.console import stdout_console
 DEG = 180.0 / math.pi
 
 
-def fmt(value: float, digits: int = 4) -> str:
-    """A number for a table: fixed significant digits, '—' for NaN."""
+def _special(value: float | None) -> str | None:
+    """The text of a value that is not an ordinary number ('—' for None/NaN/inf, '0'), else None."""
     if value is None or not math.isfinite(value):
         return "—"
-    if value == 0:
-        return "0"
+    return "0" if value == 0 else None
+
+
+def fmt(value: float, digits: int = 4) -> str:
+    """A number for a table: fixed significant digits, '—' for NaN."""
+    special = _special(value)
+    if special is not None:
+        return special
     if abs(value) >= 1e7 or abs(value) < 1e-3:
         return f"{value:.{digits - 1}e}"
     if abs(value) >= 10**digits:
@@ -29,10 +35,9 @@ def fmt(value: float, digits: int = 4) -> str:
 
 def sig(value: float, digits: int = 4) -> str:
     """A number with `digits` significant digits at any size (eigenvalues, small rates)."""
-    if value is None or not math.isfinite(value):
-        return "—"
-    if value == 0:
-        return "0"
+    special = _special(value)
+    if special is not None:
+        return special
     if abs(value) >= 1e5 or abs(value) < 1e-3:
         return f"{value:.{digits - 1}e}"
     return f"{value:.{digits}g}"
