@@ -105,8 +105,12 @@ def render_sweep_figure(s: CmSweep) -> bytes:
 
     panels = [("alpha_rad", "trim angle of attack alpha_e [deg]", DEG), ("CL", "CL at trim [-]", 1.0),
               ("CD", "CD at trim [-]", 1.0), ("L_over_D", "CL/CD at trim [-]", 1.0)]
-    solved = {"V": ("V_ft_s", "airspeed V [ft/s]", 1.0), "gamma": ("gamma_rad", "flight-path angle gamma [deg]", DEG),
-              "elevator": ("elevator_rad", "trim elevator [deg]", DEG), "throttle": ("throttle", "throttle (hp or 0..1)", 1.0)}
+    solved = {
+        "V": ("V_ft_s", "airspeed V [ft/s]", 1.0),
+        "gamma": ("gamma_rad", "flight-path angle gamma [deg]", DEG),
+        "elevator": ("elevator_rad", "trim elevator [deg]", DEG),
+        "throttle": ("throttle", "throttle (hp or 0..1)", 1.0),
+    }
     if s.spec is not None:
         panels += [solved[name] for name in s.spec.unknowns]
     cols = 2
