@@ -44,7 +44,21 @@ def _load_command(name: str) -> Any:
         module.register(sub)
         command = typer.main.get_command(sub)
     command.name = name
+    _add_units(command)
     return command
+
+
+def _add_units(command: Any) -> None:
+    """Give `command` (and each subcommand of a group) the shared ``--units`` option."""
+    from aerotool.cli.options import units_option
+
+    subcommands = getattr(command, "commands", None)
+    if subcommands:
+        for sub in subcommands.values():
+            _add_units(sub)
+        return
+    if not any(getattr(p, "name", None) == "units" for p in command.params):
+        command.params.append(units_option())
 
 
 UsageError: type[Exception] = next(c for c in typer.BadParameter.__mro__ if c.__name__ == "UsageError")

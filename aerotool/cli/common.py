@@ -13,6 +13,7 @@ from aerotool.model.loader import load_aircraft
 from aerotool.model.plausibility import density_refusal, plausibility_warnings
 from aerotool.model.quoting import excerpt
 from aerotool.output.console import warn
+from aerotool.output.units import use_throttle
 
 MAX_CM_OFFSET = 2.0
 """|x_cm|, |z_cm| (fractions of cbar) beyond which a mass-centre position is refused."""
@@ -39,6 +40,7 @@ def load(
     constant density; neither keeps the file's (default sea-level) constant density.
     """
     aircraft = load_aircraft(ref, sets or ())
+    use_throttle(aircraft.propulsion.throttle_unit)
     for warning in plausibility_warnings(aircraft):
         warn(warning)
     for option, text in (("--x-cm", x_cm), ("--z-cm", z_cm)):

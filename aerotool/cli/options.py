@@ -9,6 +9,47 @@ from typing import Annotated, Optional
 import typer
 
 
+class Units(str, Enum):
+    """The units results are shown in (never how inputs are read)."""
+
+    imperial = "imperial"
+    si = "si"
+
+
+def _use_units(value: Units) -> Units:
+    from aerotool.output.units import use
+
+    use(value.value)
+    return value
+
+
+UnitsOpt = Annotated[
+    Units,
+    typer.Option(
+        "--units",
+        envvar="AEROTOOL_UNITS",
+        callback=_use_units,
+        expose_value=False,
+        is_eager=True,
+        case_sensitive=False,
+        help="Show results in imperial (ft, lb, slug, hp) or si (m, N, kg, kW) units: tables, plots, CSV and "
+             "JSON keys (V_ft_s becomes V_m_s). Inputs are read as always: a bare number keeps its default unit.",
+    ),
+]
+"""``--units``: added to every command by :func:`aerotool.cli.app` (see :func:`units_option`)."""
+
+
+def units_option() -> object:
+    """The click parameter of ``--units``, built once from :data:`UnitsOpt` through typer's public API."""
+    probe = typer.Typer()
+
+    @probe.command()
+    def _probe(units: UnitsOpt = Units.imperial) -> None:  # pragma: no cover - never called
+        """Carries the option."""
+
+    return typer.main.get_command(probe).params[0]
+
+
 class Moment(str, Enum):
     """How the pitching moment is transferred from R to the mass centre."""
 

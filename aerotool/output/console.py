@@ -58,14 +58,20 @@ def _silence_stdout() -> None:
 
 def error(message: str, label: str = "error") -> None:
     """One line on stderr: ``aerotool: error: ...``."""
-    print(f"aerotool: {label}: {message}", file=sys.stderr)
+    from aerotool.output.units import words
+
+    print(f"aerotool: {label}: {words(message)}", file=sys.stderr)
 
 
 def warn(message: str) -> None:
     """One warning line on stderr."""
-    print(f"aerotool: warning: {message}", file=sys.stderr)
+    from aerotool.output.units import words
+
+    print(f"aerotool: warning: {words(message)}", file=sys.stderr)
 
 
 def info(message: str) -> None:
     """A progress or information line on stderr."""
-    print(f"aerotool: {message}", file=sys.stderr)
+    from aerotool.output.units import words
+
+    print(f"aerotool: {words(message)}", file=sys.stderr)

@@ -30,6 +30,7 @@ from typing import Any, Literal
 import numpy as np
 
 from aerotool.core.errors import AerotoolError, InputError
+from aerotool.output import units
 from aerotool.output.values import finite_or_none
 
 STDOUT = "-"
@@ -62,7 +63,7 @@ def clean(value: Any) -> Any:
 
 def json_text(obj: dict[str, Any]) -> str:
     """One JSON object (NaN as null), indented, with a final newline."""
-    return json.dumps(clean(obj), indent=2, allow_nan=False) + "\n"
+    return json.dumps(clean(units.record(obj)), indent=2, allow_nan=False) + "\n"
 
 
 def emit_json(obj: dict[str, Any]) -> None:
@@ -329,10 +330,14 @@ def csv_text(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
     """CSV text with full-precision numbers; NaN written as an empty field."""
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(header)
+    names, factors = units.columns(list(header))
+    writer.writerow(names)
+    if any(f != 1.0 for f in factors):
+        rows = ([units.cell(v, f) for v, f in zip(row, factors)] for row in rows)
     for row in rows:
         writer.writerow([_csv_field(v) for v in row])
     return buf.getvalue()
+
 
 
 def _csv_field(v: Any) -> Any:

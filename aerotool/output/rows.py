@@ -21,6 +21,7 @@ from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import IO, Any
 
+from aerotool.output import units
 from aerotool.output.files import STDOUT, OutputError, Plan, clean, show_path, write_stdout
 
 
@@ -116,16 +117,23 @@ def csv_lines(columns: Sequence[str], records: Sequence[dict[str, Any]], header:
     """The CSV lines of `records` (the named `columns`, missing ones empty), with the header line first if asked."""
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
+    names, factors = units.columns(list(columns))
     if header:
-        writer.writerow(columns)
-    for r in records:
-        writer.writerow([csv_field(r.get(c)) for c in columns])
+        writer.writerow(names)
+    if any(f != 1.0 for f in factors):
+        scaled = [(c, f) for c, f in zip(columns, factors)]
+        for r in records:
+            writer.writerow([csv_field(units.cell(r.get(c), f)) for c, f in scaled])
+    else:
+        for r in records:
+            writer.writerow([csv_field(r.get(c)) for c in columns])
     return buf.getvalue().encode()
 
 
 def jsonl_lines(records: Sequence[dict[str, Any]]) -> bytes:
     """One compact JSON object per line (NaN as null)."""
-    return "".join(json.dumps(clean(r), allow_nan=False, separators=(",", ":")) + "\n" for r in records).encode()
+    return "".join(json.dumps(clean(units.record(r)), allow_nan=False, separators=(",", ":")) + "\n"
+                   for r in records).encode()
 
 
 class RowWriters:

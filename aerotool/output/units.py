@@ -1,0 +1,276 @@
+"""The units results are shown in: the tool's own (ft, lb, slug, hp) or SI (m, N, kg, kW).
+
+The core always computes in its internal units (ft, lb, slug, s, rad). What a person or a
+script sees is converted here, in one place, by ``--units si|imperial`` (or the
+``AEROTOOL_UNITS`` environment variable), which the command line sets with :func:`use`:
+
+- tables and plots ask :func:`value` and :func:`unit` for each dimensional number they show;
+- JSON, JSON Lines and CSV are converted by their unit-carrying names (``V_ft_s`` becomes
+  ``V_m_s``, its values times 0.3048) in :func:`record` and :func:`column`, so no key can be
+  missed and a script reads the unit from the name;
+- messages (warnings, explanations, errors), written by the core in its own units, are
+  rewritten number by number in :func:`words`.
+
+Inputs are never affected: a bare ``--speed 50`` is still 50 ft/s, and ``50m/s`` is read
+whatever the output units are. The factors are exact (ft = 0.3048 m, lbf = 4.4482216152605 N,
+hp = 550 ft lbf/s).
+"""
+
+from __future__ import annotations
+
+import re
+from contextvars import ContextVar
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+
+System = Literal["imperial", "si"]
+SYSTEMS: tuple[System, ...] = ("imperial", "si")
+ENV = "AEROTOOL_UNITS"
+"""The environment variable that sets the default of ``--units``."""
+
+M_PER_FT = 0.3048
+N_PER_LB = 4.4482216152605
+KG_PER_SLUG = N_PER_LB / M_PER_FT
+KW_PER_HP = 550.0 * M_PER_FT * N_PER_LB / 1000.0
+
+Quantity = Literal["speed", "length", "force", "moment", "density", "mass", "inertia", "area", "power",
+                   "acceleration", "rate_per_length"]
+
+
+@dataclass(frozen=True)
+class _Unit:
+    imperial: str
+    si: str
+    si_per_imperial: float
+
+
+UNITS: dict[str, _Unit] = {
+    "speed": _Unit("ft/s", "m/s", M_PER_FT),
+    "length": _Unit("ft", "m", M_PER_FT),
+    "force": _Unit("lb", "N", N_PER_LB),
+    "moment": _Unit("lb*ft", "N*m", N_PER_LB * M_PER_FT),
+    "density": _Unit("slug/ft^3", "kg/m^3", KG_PER_SLUG / M_PER_FT**3),
+    "mass": _Unit("slug", "kg", KG_PER_SLUG),
+    "inertia": _Unit("slug*ft^2", "kg*m^2", KG_PER_SLUG * M_PER_FT**2),
+    "area": _Unit("ft^2", "m^2", M_PER_FT**2),
+    "power": _Unit("hp", "kW", KW_PER_HP),
+    "acceleration": _Unit("ft/s^2", "m/s^2", M_PER_FT),
+    "rate_per_length": _Unit("ft/s per ft", "m/s per m", 1.0),
+}
+"""Each dimensional quantity: its label in either system and the SI value of one imperial unit."""
+
+_KEY_UNITS: tuple[tuple[tuple[str, ...], tuple[str, ...], float], ...] = (
+    (("ft", "s", "per", "ft"), ("m", "s", "per", "m"), 1.0),
+    (("lb", "s", "ft"), ("N", "s", "m"), N_PER_LB / M_PER_FT),
+    (("slug", "ft3"), ("kg", "m3"), UNITS["density"].si_per_imperial),
+    (("slug", "ft2"), ("kg", "m2"), UNITS["inertia"].si_per_imperial),
+    (("lb", "ft"), ("N", "m"), UNITS["moment"].si_per_imperial),
+    (("ft", "s2"), ("m", "s2"), M_PER_FT),
+    (("ft", "s"), ("m", "s"), M_PER_FT),
+    (("ft2",), ("m2",), M_PER_FT**2),
+    (("slug",), ("kg",), KG_PER_SLUG),
+    (("lb",), ("N",), N_PER_LB),
+    (("ft",), ("m",), M_PER_FT),
+    (("hp",), ("kW",), KW_PER_HP),
+)
+"""Unit tokens of a result's name (``_``-separated), longest first: imperial, SI, factor."""
+
+
+@dataclass(frozen=True)
+class Display:
+    """What results are shown in: the unit system and the throttle's unit (hp for a power model)."""
+
+    system: System = "imperial"
+    throttle_unit: str | None = None
+
+    @property
+    def si(self) -> bool:
+        return self.system == "si"
+
+
+_DISPLAY: ContextVar[Display] = ContextVar("aerotool_display", default=Display())  # noqa: B039 (frozen)
+
+
+def use(system: str) -> None:
+    """Show results in `system` from now on (the command line's ``--units``)."""
+    if system not in SYSTEMS:
+        raise ValueError(f"system: expected one of {', '.join(SYSTEMS)}, got {system!r}")
+    _DISPLAY.set(Display(system, _DISPLAY.get().throttle_unit))  # type: ignore[arg-type]
+
+
+def use_throttle(throttle_unit: str | None) -> None:
+    """The loaded aircraft's throttle unit (``"hp"`` for the power model), for throttle columns."""
+    _DISPLAY.set(Display(_DISPLAY.get().system, throttle_unit))
+
+
+def current() -> Display:
+    """The units results are shown in now."""
+    return _DISPLAY.get()
+
+
+def is_si() -> bool:
+    """Results are shown in SI units."""
+    return _DISPLAY.get().si
+
+
+# --- tables and plots -----------------------------------------------------------------------------------------
+
+def unit(quantity: Quantity) -> str:
+    """The label of `quantity` in the units shown: ``unit("speed")`` is ``"ft/s"`` or ``"m/s"``."""
+    u = UNITS[quantity]
+    return u.si if is_si() else u.imperial
+
+
+def value(x: Any, quantity: Quantity) -> Any:
+    """`x`, in internal units, in the units shown (a float, an array, or None as given)."""
+    if x is None or not is_si():
+        return x
+    factor = UNITS[quantity].si_per_imperial
+    return float(x) * factor if np.ndim(x) == 0 else np.asarray(x, dtype=float) * factor
+
+
+def throttle_unit(throttle_unit: str | None) -> str:
+    """The label of a throttle setting: ``hp`` or ``kW`` for the power model, ``0..1`` for the thrust model."""
+    if throttle_unit == "hp":
+        return unit("power")
+    return "0..1"
+
+
+def throttle(x: Any, throttle_unit: str | None) -> Any:
+    """A throttle setting in the units shown (engine power converted, a 0..1 fraction as is)."""
+    return value(x, "power") if throttle_unit == "hp" else x
+
+
+# --- JSON, JSON Lines and CSV -----------------------------------------------------------------------------------
+
+_KEY_CACHE: dict[str, tuple[str, float]] = {}
+
+
+def column(name: str) -> tuple[str, float]:
+    """The SI name of a result's key or CSV column and the factor on its values (``V_ft_s`` -> ``V_m_s``, 0.3048).
+
+    Names without an imperial unit come back as they are, with factor 1. ``throttle`` of a
+    power-model aircraft keeps its name, its values converted from hp to kW.
+    """
+    hit = _KEY_CACHE.get(name)
+    if hit is not None:
+        return hit
+    tokens = name.split("_")
+    out: list[str] = []
+    factor = 1.0
+    i = 0
+    while i < len(tokens):
+        for imperial, si, f in _KEY_UNITS:
+            if tuple(tokens[i:i + len(imperial)]) == imperial and i > 0:
+                out.extend(si)
+                factor *= f
+                i += len(imperial)
+                break
+        else:
+            out.append(tokens[i])
+            i += 1
+    result = ("_".join(out), factor)
+    _KEY_CACHE[name] = result
+    return result
+
+
+def _scaled(v: Any, factor: float) -> Any:
+    if factor == 1.0 or v is None or isinstance(v, (bool, str)):
+        return v
+    if isinstance(v, (int, float, np.floating, np.integer)):
+        return float(v) * factor
+    if isinstance(v, np.ndarray):
+        return v * factor if v.dtype.kind in "fiu" else v
+    if isinstance(v, (list, tuple)):
+        return [_scaled(x, factor) for x in v]
+    if isinstance(v, dict):
+        return {k: _scaled(x, factor) for k, x in v.items()}
+    return v
+
+
+def _throttle_factor(throttle_unit: Any) -> float:
+    return KW_PER_HP if throttle_unit == "hp" else 1.0
+
+
+def record(obj: Any, throttle_unit: str | None = None) -> Any:
+    """A JSON value (object, list, number, text) in the units shown: keys renamed, numbers scaled, texts reworded.
+
+    In imperial units it is returned unchanged. An object's ``throttle_unit`` (or the
+    loaded aircraft's) tells whether its ``throttle`` values are engine power.
+    """
+    if not is_si():
+        return obj
+    return _record(obj, throttle_unit or _DISPLAY.get().throttle_unit)
+
+
+def _record(obj: Any, throttle_unit: str | None) -> Any:
+    if isinstance(obj, dict):
+        tu = obj.get("throttle_unit", throttle_unit)
+        tu = tu if isinstance(tu, str) else throttle_unit
+        out: dict[str, Any] = {}
+        for k, v in obj.items():
+            if k == "throttle_unit" and v == "hp":
+                out[k] = "kW"
+                continue
+            name, factor = column(str(k))
+            if name == "throttle":
+                factor = _throttle_factor(tu)
+            out[name] = _record(_scaled(v, factor), tu)
+        return out
+    if isinstance(obj, (list, tuple)):
+        return [_record(v, throttle_unit) for v in obj]
+    if isinstance(obj, str):
+        return words(obj)
+    return obj
+
+
+def columns(names: list[str] | tuple[str, ...]) -> tuple[list[str], list[float]]:
+    """CSV header names in the units shown, and the factor on each column's values."""
+    if not is_si():
+        return list(names), [1.0] * len(names)
+    tu = _DISPLAY.get().throttle_unit
+    out = [column(n) for n in names]
+    return [n for n, _ in out], [_throttle_factor(tu) if n == "throttle" else f for n, f in out]
+
+
+def cell(v: Any, factor: float) -> Any:
+    """A CSV cell scaled by its column's `factor` (text, booleans and empty cells as they are)."""
+    if factor == 1.0 or v is None or isinstance(v, (bool, np.bool_, str)):
+        return v
+    return float(v) * factor if isinstance(v, (int, float, np.floating, np.integer)) else v
+
+
+# --- messages -----------------------------------------------------------------------------------------------
+
+_NUMBER = r"(?P<num>[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)"
+_TEXT_UNITS: tuple[tuple[str, str], ...] = (
+    ("slug/ft^3", "density"), ("slug*ft^2", "inertia"), ("ft/s^2", "acceleration"), ("ft/s", "speed"),
+    ("lb*ft", "moment"), ("ft^2", "area"), ("slug", "mass"), ("lb", "force"), ("hp", "power"), ("ft", "length"),
+)
+_TEXT = re.compile(_NUMBER + r"(?P<sep> ?)(?P<unit>" + "|".join(re.escape(t) for t, _ in _TEXT_UNITS)
+                   + r")(?![A-Za-z0-9^*/])")
+_TEXT_KIND = dict(_TEXT_UNITS)
+
+
+def _significant(text: str) -> int:
+    digits = re.sub(r"[eE].*$", "", text).lstrip("+-").replace(".", "").lstrip("0")
+    return max(2, min(len(digits), 6))
+
+
+def _reworded(m: re.Match[str]) -> str:
+    quantity = UNITS[_TEXT_KIND[m.group("unit")]]
+    converted = float(m.group("num")) * quantity.si_per_imperial
+    return f"{converted:.{_significant(m.group('num'))}g}{m.group('sep')}{quantity.si}"
+
+
+def words(text: str) -> str:
+    """A message in the units shown: ``"V = 91.2 ft/s"`` becomes ``"V = 27.8 m/s"`` in SI units.
+
+    Each number followed by an imperial unit is converted, keeping about as many
+    significant digits as it was written with.
+    """
+    if not is_si() or not text:
+        return text
+    return _TEXT.sub(_reworded, text)
