@@ -193,6 +193,10 @@ def _set_axes(sets: Sequence[str]) -> tuple[list[str], list[Axis]]:
         values = option_values(option, swept.text, swept.field.dimension, swept.field.unit)
         unit = swept.field.unit or {u.ANGLE: "rad", u.PER_ANGLE: "1/rad"}.get(swept.field.dimension) or (
             "cbar" if swept.key in ("mass.x_cm", "mass.z_cm") else "-")
+        from aerotool.output.units import use_key
+
+        dim = swept.field.dimension
+        use_key(swept.key, dim[0], dim[1], unit)
         axes.append(Axis(option, swept.key, values, f"{swept.key}{f' [{unit}]' if unit else ''}", values))
     return plain, axes
 
@@ -249,8 +253,13 @@ def _warn_once(variants: Sequence[Aircraft], first: Aircraft) -> None:
 
 
 def row_label(values: dict[str, float]) -> str:
-    """The values that made a row, for messages: ``V_ft_s=120 mass.weight=2200``."""
-    return " ".join(f"{k}={v:.6g}" for k, v in values.items())
+    """The values that made a row, for messages: ``V_ft_s=120 mass.weight=2200`` (``V_m_s=36.58`` in SI units)."""
+    from aerotool.output.units import column, is_si
+
+    if not is_si():
+        return " ".join(f"{k}={v:.6g}" for k, v in values.items())
+    shown = {column(k): v for k, v in values.items()}
+    return " ".join(f"{name}={v * f:.6g}" for (name, f), v in shown.items())
 
 
 def unsolved_warning(labels: Sequence[str], count: int, total: int, what: str = "trim") -> str:
@@ -297,6 +306,9 @@ def header(a: Axis) -> str:
     name, _, unit = a.label.rpartition(" [")
     if not name:
         return a.label
+    from aerotool.output.units import key_unit
+
+    unit = key_unit(a.key, unit.rstrip("]")) + "]" if unit.endswith("]") else unit
     short = {"airspeed V": "V", "flight-path angle gamma": "gamma", "height h": "h"}.get(name, name)
     unit = "cbar]" if unit.startswith("cbar") else unit  # x_cm [cbar, + fwd of R]: the sign convention is the docs'
     return f"{short}\n[{unit}" if unit else short

@@ -36,7 +36,7 @@ KG_PER_SLUG = N_PER_LB / M_PER_FT
 KW_PER_HP = 550.0 * M_PER_FT * N_PER_LB / 1000.0
 
 Quantity = Literal["speed", "length", "force", "moment", "density", "mass", "inertia", "area", "power",
-                   "acceleration", "rate_per_length"]
+                   "acceleration", "rate_per_length", "pressure"]
 
 
 @dataclass(frozen=True)
@@ -58,6 +58,7 @@ UNITS: dict[str, _Unit] = {
     "power": _Unit("hp", "kW", KW_PER_HP),
     "acceleration": _Unit("ft/s^2", "m/s^2", M_PER_FT),
     "rate_per_length": _Unit("ft/s per ft", "m/s per m", 1.0),
+    "pressure": _Unit("lb/ft^2", "N/m^2", N_PER_LB / M_PER_FT**2),
 }
 """Each dimensional quantity: its label in either system and the SI value of one imperial unit."""
 
@@ -66,6 +67,7 @@ _KEY_UNITS: tuple[tuple[tuple[str, ...], tuple[str, ...], float], ...] = (
     (("lb", "s", "ft"), ("N", "s", "m"), N_PER_LB / M_PER_FT),
     (("slug", "ft3"), ("kg", "m3"), UNITS["density"].si_per_imperial),
     (("slug", "ft2"), ("kg", "m2"), UNITS["inertia"].si_per_imperial),
+    (("lb", "ft2"), ("N", "m2"), UNITS["pressure"].si_per_imperial),
     (("lb", "ft"), ("N", "m"), UNITS["moment"].si_per_imperial),
     (("ft", "s2"), ("m", "s2"), M_PER_FT),
     (("ft", "s"), ("m", "s"), M_PER_FT),
@@ -93,11 +95,45 @@ class Display:
 _DISPLAY: ContextVar[Display] = ContextVar("aerotool_display", default=Display())  # noqa: B039 (frozen)
 
 
+_NAMED_KEYS: dict[str, tuple[float, str, str]] = {}
+"""Result keys without a unit token (the ``--set`` keys: ``mass.weight``) -> (SI factor, imperial and SI label)."""
+
+_SI_LABELS = {u.imperial: u.si for u in UNITS.values()} | {"lb*s/ft": "N*s/m", "ft*lb/s": "W"}
+
+
 def use(system: str) -> None:
-    """Show results in `system` from now on (the command line's ``--units``)."""
+    """Show results in `system` from now on (the command line's ``--units``); forgets keys named by :func:`use_key`."""
     if system not in SYSTEMS:
         raise ValueError(f"system: expected one of {', '.join(SYSTEMS)}, got {system!r}")
     _DISPLAY.set(Display(system, _DISPLAY.get().throttle_unit))  # type: ignore[arg-type]
+    _NAMED_KEYS.clear()
+
+
+def use_key(key: str, length_power: int, mass_power: int, imperial_label: str) -> None:
+    """Results under `key` (an aircraft-file key swept by ``--set``) are in internal units of this dimension.
+
+    Parameters
+    ----------
+    key : str
+        The result key, e.g. ``"mass.weight"``.
+    length_power, mass_power : int
+        The powers of length and mass in its dimension (force: 1, 1); time and angle need no factor.
+    imperial_label : str
+        Its internal unit as written (``"lb"``); the SI label is derived from it.
+    """
+    factor = M_PER_FT**length_power * KG_PER_SLUG**mass_power
+    if factor != 1.0:
+        _NAMED_KEYS[key] = (factor, imperial_label, _SI_LABELS.get(imperial_label, "SI"))
+
+
+def key_unit(key: str, imperial_label: str) -> str:
+    """The label of a result key's unit in the units shown (a ``--set`` key's, or `imperial_label` reworded)."""
+    if not is_si():
+        return imperial_label
+    named = _NAMED_KEYS.get(key)
+    if named is not None:
+        return named[2]
+    return _SI_LABELS.get(imperial_label, imperial_label)
 
 
 def use_throttle(throttle_unit: str | None) -> None:
@@ -154,6 +190,9 @@ def column(name: str) -> tuple[str, float]:
     Names without an imperial unit come back as they are, with factor 1. ``throttle`` of a
     power-model aircraft keeps its name, its values converted from hp to kW.
     """
+    named = _NAMED_KEYS.get(name)
+    if named is not None:
+        return name, named[0]
     hit = _KEY_CACHE.get(name)
     if hit is not None:
         return hit
@@ -244,33 +283,61 @@ def cell(v: Any, factor: float) -> Any:
 
 # --- messages -----------------------------------------------------------------------------------------------
 
-_NUMBER = r"(?P<num>[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)"
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _TEXT_UNITS: tuple[tuple[str, str], ...] = (
     ("slug/ft^3", "density"), ("slug*ft^2", "inertia"), ("ft/s^2", "acceleration"), ("ft/s", "speed"),
-    ("lb*ft", "moment"), ("ft^2", "area"), ("slug", "mass"), ("lb", "force"), ("hp", "power"), ("ft", "length"),
+    ("lb/ft^2", "pressure"), ("lb*ft", "moment"), ("ft^2", "area"), ("slug", "mass"), ("lb", "force"),
+    ("hp", "power"), ("ft", "length"),
 )
-_TEXT = re.compile(_NUMBER + r"(?P<sep> ?)(?P<unit>" + "|".join(re.escape(t) for t, _ in _TEXT_UNITS)
-                   + r")(?![A-Za-z0-9^*/])")
+_UNIT = r"(?P<unit>" + "|".join(re.escape(t) for t, _ in _TEXT_UNITS) + r")(?![A-Za-z0-9^*/])"
+_START = r"(?<![A-Za-z0-9_.])"
+_TEXT = re.compile(rf"{_START}(?P<num>{_NUMBER})(?P<sep> ?){_UNIT}")
+_SPAN = re.compile(rf"(?:(?P<open>\[){_START}(?P<low>{_NUMBER})(?P<join>, )(?P<num>{_NUMBER})(?P<close>\])"
+                   rf"|{_START}(?P<low2>{_NUMBER})(?P<join2>\.\.| \.\. | to | and )(?P<num2>{_NUMBER}))"
+                   rf"(?P<sep> ?){_UNIT}")
+"""Two numbers sharing one unit: ``60 to 120 ft/s``, ``[0, 230] hp``, ``20..150 lb/ft^2``."""
 _TEXT_KIND = dict(_TEXT_UNITS)
+
+
+def _number_text(x: float, digits: int) -> str:
+    """`x` to about `digits` significant digits, without an exponent for everyday magnitudes."""
+    text = f"{x:.{digits}g}"
+    if "e" in text and 1.0 <= abs(x) < 1e15:
+        text = f"{x:.0f}"
+    return text
 
 
 def _significant(text: str) -> int:
     digits = re.sub(r"[eE].*$", "", text).lstrip("+-").replace(".", "").lstrip("0")
-    return max(2, min(len(digits), 6))
+    return max(3, min(len(digits), 6))
+
+
+def _converted(number: str, unit_text: str) -> str:
+    factor = UNITS[_TEXT_KIND[unit_text]].si_per_imperial
+    return _number_text(float(number) * factor, _significant(number))
 
 
 def _reworded(m: re.Match[str]) -> str:
-    quantity = UNITS[_TEXT_KIND[m.group("unit")]]
-    converted = float(m.group("num")) * quantity.si_per_imperial
-    return f"{converted:.{_significant(m.group('num'))}g}{m.group('sep')}{quantity.si}"
+    unit_text = m.group("unit")
+    return f"{_converted(m.group('num'), unit_text)}{m.group('sep')}{UNITS[_TEXT_KIND[unit_text]].si}"
+
+
+def _reworded_span(m: re.Match[str]) -> str:
+    unit_text = m.group("unit")
+    bracket = m.group("open") is not None
+    low, join, high = (m.group("low"), m.group("join"), m.group("num")) if bracket else (
+        m.group("low2"), m.group("join2"), m.group("num2"))
+    span = f"{_converted(low, unit_text)}{join}{_converted(high, unit_text)}"
+    return f"{'[' + span + ']' if bracket else span}{m.group('sep')}{UNITS[_TEXT_KIND[unit_text]].si}"
 
 
 def words(text: str) -> str:
     """A message in the units shown: ``"V = 91.2 ft/s"`` becomes ``"V = 27.8 m/s"`` in SI units.
 
     Each number followed by an imperial unit is converted, keeping about as many
-    significant digits as it was written with.
+    significant digits as it was written with (at least three); two numbers sharing a unit
+    (``60 to 120 ft/s``, ``[0, 230] hp``) are both converted.
     """
     if not is_si() or not text:
         return text
-    return _TEXT.sub(_reworded, text)
+    return _TEXT.sub(_reworded, _SPAN.sub(_reworded_span, text))
