@@ -150,7 +150,8 @@ app = typer.Typer(
     "--throttle 100 --png flight/  |  aerotool linearize transport --x-cm -0.25 --throttle 0.3 --json  |  "
     "aerotool handling cessna182 --throttle 100 --require-level 1  |  aerotool response cessna182 "
     "--throttle 100 --output q --bode.  AIRCRAFT is a YAML file or a bundled name; angles are degrees and "
-    "speeds ft/s unless a unit is written (0.02rad, 90kt).",
+    "speeds ft/s unless a unit is written (0.02rad, 90kt); every command takes --units si to show its results "
+    "in SI units (or set AEROTOOL_UNITS=si).",
     invoke_without_command=True,
     rich_markup_mode=HELP_MARKUP,
     pretty_exceptions_enable=False,
