@@ -23,8 +23,6 @@ from contextvars import ContextVar
 from dataclasses import dataclass
 from typing import Any, Literal
 
-import numpy as np
-
 System = Literal["imperial", "si"]
 SYSTEMS: tuple[System, ...] = ("imperial", "si")
 ENV = "AEROTOOL_UNITS"
@@ -164,6 +162,8 @@ def value(x: Any, quantity: Quantity) -> Any:
     if x is None or not is_si():
         return x
     factor = UNITS[quantity].si_per_imperial
+    import numpy as np
+
     return float(x) * factor if np.ndim(x) == 0 else np.asarray(x, dtype=float) * factor
 
 
@@ -218,9 +218,9 @@ def column(name: str) -> tuple[str, float]:
 def _scaled(v: Any, factor: float) -> Any:
     if factor == 1.0 or v is None or isinstance(v, (bool, str)):
         return v
-    if isinstance(v, (int, float, np.floating, np.integer)):
+    if isinstance(v, (int, float)) or _is_numpy_number(v):
         return float(v) * factor
-    if isinstance(v, np.ndarray):
+    if type(v).__name__ == "ndarray":
         return v * factor if v.dtype.kind in "fiu" else v
     if isinstance(v, (list, tuple)):
         return [_scaled(x, factor) for x in v]
@@ -276,9 +276,15 @@ def columns(names: list[str] | tuple[str, ...]) -> tuple[list[str], list[float]]
 
 def cell(v: Any, factor: float) -> Any:
     """A CSV cell scaled by its column's `factor` (text, booleans and empty cells as they are)."""
-    if factor == 1.0 or v is None or isinstance(v, (bool, np.bool_, str)):
+    if factor == 1.0 or v is None or isinstance(v, (bool, str)) or type(v).__name__ == "bool_":
         return v
-    return float(v) * factor if isinstance(v, (int, float, np.floating, np.integer)) else v
+    return float(v) * factor if isinstance(v, (int, float)) or _is_numpy_number(v) else v
+
+
+def _is_numpy_number(v: Any) -> bool:
+    """A numpy integer or float scalar (told without importing numpy)."""
+    kind = getattr(getattr(v, "dtype", None), "kind", None)
+    return kind in ("f", "i", "u") and getattr(v, "ndim", None) == 0
 
 
 # --- messages -----------------------------------------------------------------------------------------------
