@@ -263,15 +263,17 @@ def _render_map(cond: trim_options.Conditions, category: str, kept: _Kept, outpu
     """The level map, rendered to memory."""
     import numpy as np
 
+    from aerotool.output.axis_units import axis_shown
     from aerotool.output.figures import figure_format
     from aerotool.output.handling_figure import LevelMap, level_map_bytes
+    from aerotool.output.units import words
 
     target = outputs.target("--png")
     assert target is not None
     ac0 = cond.variants.aircraft[0]
     level_map = LevelMap(
-        title=f"{ac0.name}: MIL-F-8785C Category {category} levels, {trim_options.trim_title(cond)}", category=category,
-        axes=tuple((a.key, a.label, np.asarray(a.values, dtype=float)) for a in cond.axes),
+        title=words(f"{ac0.name}: MIL-F-8785C Category {category} levels, {trim_options.trim_title(cond)}"),
+        category=category, axes=tuple((a.key, *axis_shown(a.key, a.label, a.values)) for a in cond.axes),
         values={k: np.asarray(v, dtype=float) for k, v in kept.map.items() if not k.startswith("level")},
         levels={k: np.asarray(v, dtype=int) for k, v in kept.map.items() if k.startswith("level")},
     )

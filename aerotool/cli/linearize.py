@@ -117,7 +117,7 @@ def linearize(
     and their rates u_gust_rate, w_gust_rate (ft/s^2), with V and alpha then
     ground-relative (docs/wind.md). A and B are complex-step derivatives of the
     nonlinear equations (4.16, 4.15), exact to rounding, in ft/s, rad, rad/s, ft (--angles deg:
-    degrees; eigenvalues unchanged). Each mode (short period, phugoid, ...)
+    degrees; --units si: m/s, m, throttle kW; eigenvalues unchanged). Each mode (short period, phugoid, ...)
     gets its natural frequency, damping ratio, period and time to half or
     double amplitude.
 
@@ -308,7 +308,7 @@ def _render_locus(cond: trim_options.Conditions, kept: _Kept, outputs: Plan, col
     assert target is not None
     others = ", ".join(a.key for a in cond.axes if a is not color)
     locus = RootLocus(title, color.label, np.asarray(kept.colors, dtype=float), np.concatenate(kept.eigenvalues),
-                      others)
+                      others, color.key)
     return root_locus_figure(locus, figure_format(target.path))
 
 

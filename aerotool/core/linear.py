@@ -372,3 +372,34 @@ def with_angles(model: LinearModel, angles: str) -> LinearModel:
         state_units=tuple(units[s] for s in model.states),
         input_units=(unit, *model.input_units[1:]),
     )
+
+
+def rescaled(model: LinearModel, state_scale: Sequence[float], input_scale: Sequence[float],
+             state_units: Sequence[str], input_units: Sequence[str]) -> LinearModel:
+    """The same model with its states and inputs in other units: x_new = T x, u_new = S u.
+
+    A_new = T A T^-1 and B_new = T B S^-1 with T = diag(`state_scale`) and S =
+    diag(`input_scale`) (new units per old unit, e.g. 0.3048 m/s per ft/s): a similarity,
+    so the eigenvalues (rad/s) and the modes are unchanged. The trim stays as it is
+    (internal units).
+
+    Raises
+    ------
+    ParameterError
+        ``state_scale`` / ``input_scale``: not one positive finite factor per state / input,
+        or ``state_units`` / ``input_units`` not one name per state / input.
+    """
+    t = np.asarray(state_scale, dtype=float)
+    s = np.asarray(input_scale, dtype=float)
+    for name, factors, n in (("state_scale", t, len(model.states)), ("input_scale", s, len(model.inputs))):
+        if factors.shape != (n,) or not np.all(np.isfinite(factors)) or not np.all(factors > 0):
+            raise ParameterError(name, f"expected {n} positive finite factors, got {factors.tolist()}")
+    if len(state_units) != len(model.states) or len(input_units) != len(model.inputs):
+        raise ParameterError("state_units", "expected one unit per state and one per input")
+    return replace(
+        model,
+        A=t[:, None] * model.A / t[None, :],
+        B=t[:, None] * model.B / s[None, :],
+        state_units=tuple(state_units),
+        input_units=tuple(input_units),
+    )

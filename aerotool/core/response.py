@@ -34,13 +34,20 @@ h integrates the climb rate). Time responses propagate the state exactly between
 same input through the nonlinear model (:func:`aerotool.core.simulate.simulate`) from the
 same trim when asked.
 
+Many trims at once (:func:`response_many`): the trims are solved in batches
+(:func:`aerotool.core.trim.trim_many`) and each row is answered as one trim is
+(:func:`answer` of a :class:`Question`), so row ``i`` is :func:`response` of condition ``i``.
+:func:`scaled` gives a result in other units (SI: V in m/s, throttle in kW), G(s) scaled by the
+output factor over the input factor.
+
 scipy is imported inside the functions that need it.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
@@ -49,8 +56,9 @@ from numpy.typing import ArrayLike, NDArray
 from aerotool.core.aircraft import Aircraft
 from aerotool.core.constants import DEG_PER_RAD, RAD_PER_DEG
 from aerotool.core.errors import ParameterError
-from aerotool.core.linear import LinearModel, linearize
-from aerotool.core.trim import TrimResult
+from aerotool.core.linear import LinearModel, linearize, linearize_trim
+from aerotool.core.progress import Progress
+from aerotool.core.trim import TrimResult, TrimRows, trim_many
 from aerotool.core.trim_spec import TrimSpec
 
 InputName = Literal["elevator", "throttle", "u_gust", "w_gust"]
@@ -711,18 +719,66 @@ def response(
         raise ParameterError("input_name", "the comparison with the nonlinear model flies control inputs; a gust "
                                            "step or impulse has no smooth nonlinear counterpart (fly a 1-cos gust "
                                            "in simulate instead)")
-    if motion is not None:
-        time_grid(duration_s, dt_s)
-    if bode_frequencies_rad_s is not None:
-        check_frequencies(bode_frequencies_rad_s)
+    question = Question(input_name, output_name, bode_frequencies_rad_s, with_bode, motion, duration_s, dt_s)
+    question.check()
     model = linearize(ac, spec, h_ft, model_states(output_name, ac.atmosphere.model), gust_inputs=input_name in GUSTS)
-    tf = transfer_function(model, input_name, output_name, ac.gravity_ft_s2)
-    fr = bode(tf, bode_frequencies_rad_s) if with_bode or bode_frequencies_rad_s is not None else None
-    tr = time_response(tf, motion[0], motion[1], duration_s, dt_s) if motion is not None else None  # type: ignore[arg-type]
-    comparison = compare_nonlinear(ac, spec, h_ft, tf, tr, model.trim) if with_nonlinear and tr is not None else None
-    return ResponseResult(aircraft=ac.name, trim=model.trim, model=model, tf=tf, bode=fr, time=tr,
-                          comparison=comparison,
-                          warnings=_warnings(tf, comparison) + tuple(_gust_rate_remark(model, tf, ac.gravity_ft_s2)))
+    result = answer(ac, model, question)
+    if not with_nonlinear or result.time is None:
+        return result
+    comparison = compare_nonlinear(ac, spec, h_ft, result.tf, result.time, model.trim)
+    return replace(result, comparison=comparison,
+                   warnings=_warnings(result.tf, comparison) + tuple(_gust_rate_remark(model, result.tf,
+                                                                                      ac.gravity_ft_s2)))
+
+
+@dataclass(frozen=True)
+class Question:
+    """What :func:`answer` computes about a linear model: the transfer function and, if asked, Bode and a motion.
+
+    Attributes
+    ----------
+    input_name, output_name : str
+    bode_frequencies_rad_s : array_like or None
+        Bode frequencies (default 0.01..100 rad/s when `with_bode`); giving them implies Bode.
+    with_bode : bool
+    motion : ("step" or "impulse", amplitude) or None
+        The time response asked for (input units; an impulse's area in input units times s).
+    duration_s, dt_s : float
+    """
+
+    input_name: str
+    output_name: str
+    bode_frequencies_rad_s: ArrayLike | None = None
+    with_bode: bool = False
+    motion: tuple[str, float] | None = None
+    duration_s: float = DEFAULT_DURATION_S
+    dt_s: float = DEFAULT_DT_S
+
+    def check(self) -> None:
+        """Raise :class:`ParameterError` for bad names, times or frequencies before any work."""
+        check_names(self.input_name, self.output_name)
+        if self.motion is not None:
+            time_grid(self.duration_s, self.dt_s)
+        if self.bode_frequencies_rad_s is not None:
+            check_frequencies(self.bode_frequencies_rad_s)
+
+    @property
+    def bode(self) -> bool:
+        return self.with_bode or self.bode_frequencies_rad_s is not None
+
+
+def answer(ac: Aircraft, model: LinearModel, question: Question) -> ResponseResult:
+    """The transfer function of `model` (about its trim, states in rad) and the Bode plot and time response asked.
+
+    No nonlinear comparison (that needs the trim's specification: :func:`response`).
+    """
+    tf = transfer_function(model, question.input_name, question.output_name, ac.gravity_ft_s2)
+    fr = bode(tf, question.bode_frequencies_rad_s) if question.bode else None
+    motion = question.motion
+    tr = None if motion is None else time_response(tf, motion[0], motion[1],  # type: ignore[arg-type]
+                                                   question.duration_s, question.dt_s)
+    return ResponseResult(aircraft=ac.name, trim=model.trim, model=model, tf=tf, bode=fr, time=tr, comparison=None,
+                          warnings=_warnings(tf, None) + tuple(_gust_rate_remark(model, tf, ac.gravity_ft_s2)))
 
 
 def _gust_rate_remark(model: LinearModel, tf: TransferFunction, g_ft_s2: float) -> list[str]:
@@ -751,3 +807,144 @@ def _warnings(tf: TransferFunction, comparison: NonlinearComparison | None) -> t
                        "of the response: the input is too large for the linear model")
     return tuple(out)
 
+
+
+# --- other units -------------------------------------------------------------------------------------------------
+
+
+def scaled_transfer_function(tf: TransferFunction, output_factor: float, input_factor: float, output_unit: str,
+                             input_unit: str) -> TransferFunction:
+    """`tf` with its output and input in other units: y_new = `output_factor` y, u_new = `input_factor` u.
+
+    G_new = G output_factor / input_factor: the numerator, the gain and the DC gain scale by
+    that ratio; the poles and zeros do not change. In the realisation the state stays
+    (b / input_factor, c output_factor, d times the ratio).
+
+    Raises
+    ------
+    ParameterError
+        ``output_factor`` / ``input_factor``: not positive and finite.
+    """
+    for name, f in (("output_factor", output_factor), ("input_factor", input_factor)):
+        if not (math.isfinite(f) and f > 0):
+            raise ParameterError(name, f"expected a positive finite factor, got {f:g}")
+    k = output_factor / input_factor
+    return replace(tf, input_unit=input_unit, output_unit=output_unit, b=tf.b / input_factor,
+                   c=tf.c * output_factor, d=tf.d * k, num=tf.num * k, gain=tf.gain * k, dc_gain=tf.dc_gain * k)
+
+
+def scaled(r: ResponseResult, output_factor: float, input_factor: float, output_unit: str,
+           input_unit: str) -> ResponseResult:
+    """Everything of `r` with the output and input in other units (:func:`scaled_transfer_function`).
+
+    The Bode magnitude moves by 20 log10(output_factor / input_factor) dB (the phase stays);
+    a time response's amplitude scales by `input_factor`, its output, steady state and peak
+    by `output_factor` (times, overshoot and settling do not change); so do both curves and
+    the largest difference of a nonlinear comparison.
+    """
+    tf = scaled_transfer_function(r.tf, output_factor, input_factor, output_unit, input_unit)
+    k = output_factor / input_factor
+    fr = None if r.bode is None else replace(r.bode, magnitude_db=r.bode.magnitude_db + 20.0 * math.log10(k))
+    tr = r.time
+    if tr is not None:
+        info = replace(tr.info, steady_state=tr.info.steady_state * output_factor, peak=tr.info.peak * output_factor)
+        tr = replace(tr, amplitude=tr.amplitude * input_factor, y=tr.y * output_factor, info=info)
+    c = r.comparison
+    if c is not None:
+        c = replace(c, y_linear=c.y_linear * output_factor, y_nonlinear=c.y_nonlinear * output_factor,
+                    max_difference=c.max_difference * output_factor)
+    return replace(r, tf=tf, bode=fr, time=tr, comparison=c)
+
+
+# --- many trims at once -------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ResponseRows:
+    """The answer of :func:`answer` at many trims of one aircraft at one height, one row per trim.
+
+    Attributes
+    ----------
+    trims : TrimRows
+        Row ``i`` of every field is condition ``i``.
+    results : tuple of (ResponseResult or None)
+        Row ``i``: what :func:`response` gives for condition ``i`` (without a nonlinear
+        comparison); None where there is none.
+    reasons : tuple of (str or None)
+        Why a row has no result: the trim's reason, or why the response could not be
+        computed (a time response beyond the floating-point range); None where answered.
+    """
+
+    trims: TrimRows
+    results: tuple[ResponseResult | None, ...]
+    reasons: tuple[str | None, ...]
+
+    def __len__(self) -> int:
+        return len(self.results)
+
+
+def response_rows(ac: Aircraft, rows: TrimRows, question: Question, progress: Progress | None = None) -> ResponseRows:
+    """:func:`answer` about every solved trim of `rows`: the linear model of each (its own mass centre), its
+    transfer function, and the Bode plot and time response `question` asks for.
+
+    Row ``i`` is what :func:`response` gives for condition ``i``. `progress` is called with
+    the rows answered out of all.
+
+    Raises
+    ------
+    ParameterError
+        Bad names, times or frequencies in `question` (before any row is answered).
+    """
+    from aerotool.core.handling import row_trim
+
+    question.check()
+    states = model_states(question.output_name, ac.atmosphere.model)
+    results: list[ResponseResult | None] = []
+    reasons: list[str | None] = []
+    n = len(rows)
+    for i in range(n):
+        result, reason = None, rows.reason[i]
+        if rows.solved[i]:
+            trim_i = row_trim(rows, i)
+            ac_i = ac if trim_i.x_cm == ac.x_cm else ac.with_cm(trim_i.x_cm)
+            model = linearize_trim(trim_i, ac_i, states, gust_inputs=question.input_name in GUSTS)
+            try:
+                result, reason = answer(ac_i, model, question), None
+            except ParameterError as exc:  # a growing response beyond the floating-point range at this row
+                reason = exc.detail
+        results.append(result)
+        reasons.append(reason)
+        if progress is not None:
+            progress(i + 1, n)
+    return ResponseRows(rows, tuple(results), tuple(reasons))
+
+
+def response_many(
+    ac: Aircraft,
+    spec: TrimSpec,
+    varying: Mapping[str, ArrayLike] | None = None,
+    x_cm: ArrayLike | None = None,
+    h_ft: float = 0.0,
+    question: Question | None = None,
+    progress: Progress | None = None,
+) -> ResponseRows:
+    """Trim at many conditions (:func:`aerotool.core.trim.trim_many`, batched) and answer `question` about each.
+
+    Parameters
+    ----------
+    ac, spec, varying, x_cm, h_ft
+        As :func:`aerotool.core.trim.trim_many` takes them (``varying`` by TrimSpec field
+        name, ``{"V_ft_s": speeds}``; ``x_cm`` per condition).
+    question : Question
+        Default: the transfer function q/elevator alone.
+    progress : callable, optional
+        Rows answered out of all (:func:`response_rows`).
+
+    Raises
+    ------
+    ParameterError
+        Bad per-condition values (from ``trim_many``) or a bad `question`.
+    """
+    q = question if question is not None else Question("elevator", "q")
+    q.check()
+    return response_rows(ac, trim_many(ac, spec, varying, x_cm, h_ft), q, progress)

@@ -19,6 +19,8 @@ from aerotool.core.handling import (
     ModePair,
     level_text,
 )
+from aerotool.output import units
+from aerotool.output.axis_units import key_factor
 from aerotool.output.files import Plan, write_all
 from aerotool.output.render import show
 from aerotool.output.tables import fmt, print_tables, sig, table
@@ -118,11 +120,12 @@ def _mode_row(m: ModePair) -> list[str]:
 
 
 def _trim_caption(r: HandlingReport) -> str:
-    p = r.trim.solution
-    unit = "hp" if r.trim.throttle_unit == "hp" else "(0..1)"
-    return (f"trim: V = {fmt(p.V_ft_s, 5)} ft/s, alpha = {fmt(p.alpha_rad * DEG_PER_RAD)} deg, gamma = "
-            f"{fmt(p.gamma_rad * DEG_PER_RAD)} deg, elevator = {fmt(p.elevator_rad * DEG_PER_RAD)} deg, "
-            f"throttle = {fmt(p.throttle, 5)} {unit}, x_cm = {fmt(r.trim.x_cm)} cbar")
+    p, tu = r.trim.solution, r.trim.throttle_unit
+    unit = units.throttle_unit(tu) if tu == "hp" else "(0..1)"
+    return (f"trim: V = {fmt(units.value(p.V_ft_s, 'speed'), 5)} {units.unit('speed')}, alpha = "
+            f"{fmt(p.alpha_rad * DEG_PER_RAD)} deg, gamma = {fmt(p.gamma_rad * DEG_PER_RAD)} deg, elevator = "
+            f"{fmt(p.elevator_rad * DEG_PER_RAD)} deg, throttle = {fmt(units.throttle(p.throttle, tu), 5)} {unit}, "
+            f"x_cm = {fmt(r.trim.x_cm)} cbar")
 
 
 def handling_tables(r: HandlingReport) -> None:
@@ -147,7 +150,8 @@ def handling_tables(r: HandlingReport) -> None:
     )
     meaning = table("what it means for the pilot", ["criterion", "note"],
                     [[c.name, c.meaning] for c in r.criteria],
-                    caption="sources: " + "; ".join(c.source for c in r.criteria))
+                    caption="sources: " + "; ".join(c.source for c in r.criteria), compact=True)
+    meaning.columns[0].justify = "left"  # the criteria read as text beside their notes
     print_tables(modes, crit, meaning)
 
 
@@ -237,11 +241,11 @@ def rows_head(aircraft: str, category: str, fixed: list[str], throttle_unit: str
             "fixed": fixed, "throttle_unit": throttle_unit, "moment": moment, "swept": swept, "set": set_keys}
 
 
-def _phugoid_cell(record: dict[str, Any]) -> str:
+def _phugoid_cell(record: dict[str, Any], zeta_format: Any) -> str:
     ph = record["phugoid"]
     if ph["t_double_s"] is not None:
         return f"T2 {sig(ph['t_double_s'], 3)} s"
-    return "—" if ph["zeta"] is None else sig(ph["zeta"], 3)
+    return zeta_format(_nan(ph["zeta"]))
 
 
 def _nan(value: float | None) -> float:
@@ -256,19 +260,21 @@ def rows_table(title: str, records: list[dict[str, Any]], swept: list[tuple[str,
     """
     from aerotool.output.tables import column_format
 
-    writers = [column_format([r[k] for r in records]) for k, _ in swept]
+    factors = [key_factor(k) for k, _ in swept]
+    writers = [column_format([float(r[k]) * f for r in records]) for (k, _), f in zip(swept, factors)]
     rated = [r for r in records if r["solved"]]
     zeta_f = column_format([r["short_period"]["zeta"] for r in rated], 3)
     cap_f = column_format([r["short_period"]["CAP"] for r in rated], 3)
+    phugoid_f = column_format([r["phugoid"]["zeta"] for r in rated if r["phugoid"]["t_double_s"] is None], 3)
     out = []
     for r in records:
-        cells = [w(float(r[k])) for (k, _), w in zip(swept, writers)]
+        cells = [w(float(r[k]) * f) for (k, _), f, w in zip(swept, factors, writers)]
         if not r["solved"]:
             out.append([*cells, "", "", "", "", "no trim"])
             continue
         sp = r["short_period"]
         levels = f"{sp['level_damping']} {sp['level_CAP']} {r['phugoid']['level']}"
-        out.append([*cells, zeta_f(_nan(sp["zeta"])), cap_f(_nan(sp["CAP"])), _phugoid_cell(r), levels,
+        out.append([*cells, zeta_f(_nan(sp["zeta"])), cap_f(_nan(sp["CAP"])), _phugoid_cell(r, phugoid_f), levels,
                     str(r["level"])])
     notes = [f"{len(records)} of {total} rows shown (--csv/--json/--jsonl for all)"] if len(records) < total else []
     notes.append("levels: short-period damping, CAP, phugoid; overall: the worst (4: worse than Level 3)")
@@ -276,7 +282,7 @@ def rows_table(title: str, records: list[dict[str, Any]], swept: list[tuple[str,
     if not all(r["solved"] for r in records):
         notes.append("'no trim': the reason is in --json")
     headers = [h for _, h in swept] + ["zeta_sp", "CAP\n[1/(g s^2)]", "phugoid", "levels", "level"]
-    print_tables(table(title, headers, out, caption="\n".join(notes), compact=True))
+    print_tables(table(units.words(title), headers, out, caption="\n".join(notes), compact=True))
 
 
 def envelope_failure(category: str, required: int, failing: list[str], count: int, total: int,

@@ -20,6 +20,8 @@ from numpy.typing import NDArray
 from aerotool.core.constants import DEG_PER_RAD
 from aerotool.core.linear import LinearModel
 from aerotool.core.modes import Mode
+from aerotool.output import units
+from aerotool.output.axis_units import axis_shown
 from aerotool.output.figures import figure_bytes, new_figure, style_axes
 from aerotool.output.linear_view import amplitude_time
 from aerotool.output.tables import fmt
@@ -81,12 +83,14 @@ def _draw(ax: Any, modes: Sequence[Mode], colors: dict[str, str], labelled: set[
 
 def _title(model: LinearModel) -> str:
     p = model.trim.solution
-    unit = " hp" if model.trim.throttle_unit == "hp" else ""
+    tu = model.trim.throttle_unit
+    unit = f" {units.throttle_unit(tu)}" if tu == "hp" else ""
     verdict = {"stable": "stable", "neutral": "neutrally stable", "unstable": "UNSTABLE"}[model.stability]
     return (f"{model.aircraft}: eigenvalues of the linear model, states ({', '.join(model.states)}) — {verdict}\n"
-            f"{model.trim.kind} trim: V = {fmt(p.V_ft_s, 4)} ft/s, alpha = {fmt(p.alpha_rad * DEG_PER_RAD, 3)} deg, "
-            f"gamma = {fmt(p.gamma_rad * DEG_PER_RAD, 3)} deg, elevator = {fmt(p.elevator_rad * DEG_PER_RAD, 3)} deg, "
-            f"throttle = {fmt(p.throttle, 4)}{unit}, x_cm = {fmt(model.trim.x_cm, 4)} cbar")
+            f"{model.trim.kind} trim: V = {fmt(units.value(p.V_ft_s, 'speed'), 4)} {units.unit('speed')}, "
+            f"alpha = {fmt(p.alpha_rad * DEG_PER_RAD, 3)} deg, gamma = {fmt(p.gamma_rad * DEG_PER_RAD, 3)} deg, "
+            f"elevator = {fmt(p.elevator_rad * DEG_PER_RAD, 3)} deg, "
+            f"throttle = {fmt(units.throttle(p.throttle, tu), 4)}{unit}, x_cm = {fmt(model.trim.x_cm, 4)} cbar")
 
 
 ZOOM_BOX_MIN = (0.07, 0.12)
@@ -159,13 +163,15 @@ class RootLocus:
     ----------
     title : str
     color_label : str
-        The swept quantity the points are coloured by, with its unit.
+        The swept quantity the points are coloured by, with its unit in brackets (``airspeed V [ft/s]``).
     color_values : ndarray, shape (n,)
-        Its value at each row.
+        Its value at each row, in that unit (the figure shows both in the units of the display).
     eigenvalues : ndarray of complex, shape (n, 4)
         Per row (NaN rows: no trim).
     others : str
         The other swept quantities (empty if none), said in the title.
+    color_key : str
+        The row key of the colour quantity (``V_ft_s``, ``mass.weight``): its unit in the units shown.
     """
 
     title: str
@@ -173,6 +179,7 @@ class RootLocus:
     color_values: NDArray
     eigenvalues: NDArray
     others: str = ""
+    color_key: str = ""
 
 
 def _locus_limits(w: NDArray, pad: float = 0.12) -> tuple[tuple[float, float], tuple[float, float]]:
@@ -209,9 +216,10 @@ def root_locus_figure(locus: RootLocus, image_format: str = "png") -> bytes:
     """
     from matplotlib.colors import Normalize
 
+    color_label, color_values = axis_shown(locus.color_key, locus.color_label, locus.color_values)
     ok = np.isfinite(locus.eigenvalues).all(axis=1)
     w = locus.eigenvalues[ok].ravel()
-    c = np.repeat(np.asarray(locus.color_values, dtype=float)[ok], locus.eigenvalues.shape[1])
+    c = np.repeat(color_values[ok], locus.eigenvalues.shape[1])
     lo, hi = float(np.min(c)), float(np.max(c))
     norm = Normalize(lo, hi if hi > lo else lo + 1.0)
     fast = float(np.median(np.abs(locus.eigenvalues[ok]).max(axis=1)))
@@ -225,6 +233,6 @@ def root_locus_figure(locus: RootLocus, image_format: str = "png") -> bytes:
         _locus_panel(axes[0][1], w, c, norm, (zx, zy), "zoom near the origin: the slow roots")
         _zoom_box(axes[0][0], axes[0][1], zx, zy)
     bar = fig.colorbar(points, ax=axes[0].tolist(), shrink=0.9, pad=0.01)
-    bar.set_label(locus.color_label)
-    fig.suptitle(locus.title + (f"\n(also swept: {locus.others})" if locus.others else ""), fontsize=12)
+    bar.set_label(color_label)
+    fig.suptitle(units.words(locus.title) + (f"\n(also swept: {locus.others})" if locus.others else ""), fontsize=12)
     return figure_bytes(fig, image_format)

@@ -16,9 +16,11 @@ from typing import Any
 import numpy as np
 
 from aerotool.core.handling import ModeRows
-from aerotool.core.linear import LinearModel
+from aerotool.core.linear import LinearModel, rescaled
 from aerotool.core.modes import Mode
 from aerotool.core.stability_sweep import StabilitySweep
+from aerotool.output import units
+from aerotool.output.axis_units import key_factor
 from aerotool.output.files import csv_bytes
 from aerotool.output.tables import print_tables, sig, table
 from aerotool.output.trim_view import trim_record
@@ -28,9 +30,38 @@ from aerotool.output.values import finite_or_none
 CSV_NAMES = ("A.csv", "B.csv", "eigenvalues.csv")
 """The files ``linearize --csv DIR`` writes into DIR."""
 _UNIT_KEY = {"ft/s": "ft_s", "rad": "rad", "deg": "deg", "rad/s": "rad_s", "deg/s": "deg_s", "ft": "ft",
-             "hp": "hp", "fraction": "", "ft/s^2": "ft_s2"}
+             "hp": "hp", "fraction": "", "ft/s^2": "ft_s2", "m/s": "m_s", "m": "m", "kW": "kW", "m/s^2": "m_s2"}
 _DOT_UNIT = {"ft/s": "ft/s^2", "rad": "rad/s", "deg": "deg/s", "rad/s": "rad/s^2", "deg/s": "deg/s^2",
-             "ft": "ft/s"}
+             "ft": "ft/s", "m/s": "m/s^2", "m": "m/s"}
+
+
+_SI_QUANTITY: dict[str, units.Quantity] = {"ft/s": "speed", "ft": "length", "ft/s^2": "acceleration", "hp": "power"}
+"""The model's dimensional units (states, inputs) and their display quantity."""
+
+
+def _unit_shown(unit: str) -> tuple[str, float]:
+    """A unit of the model in the units shown, and the factor on its values (``ft/s``: ``m/s``, 0.3048 in SI)."""
+    quantity = _SI_QUANTITY.get(unit)
+    if quantity is None or not units.is_si():
+        return unit, 1.0
+    return units.UNITS[quantity].si, units.UNITS[quantity].si_per_imperial
+
+
+def display_model(m: LinearModel) -> LinearModel:
+    """The model in the units results are shown in (``--units``).
+
+    In SI units the dimensional states and inputs are converted by the similarity
+    A_si = T A T^-1, B_si = T B S^-1, T = diag(0.3048 for V in ft/s and h in ft, 1 for the
+    angles and rates), S = diag(1 for the elevator, 0.7457 kW per hp for a power-model
+    throttle, 0.3048 for the gusts in ft/s and their rates in ft/s^2): V in m/s, h in m,
+    throttle in kW. The eigenvalues do not change. Imperial units (or a model already
+    converted) come back as they are.
+    """
+    state = [_unit_shown(u) for u in m.state_units]
+    inputs = [_unit_shown(u) for u in m.input_units]
+    if all(f == 1.0 for _, f in (*state, *inputs)):
+        return m
+    return rescaled(m, [f for _, f in state], [f for _, f in inputs], [u for u, _ in state], [u for u, _ in inputs])
 
 
 def key(name: str, unit: str) -> str:
@@ -66,7 +97,10 @@ def mode_record(mode: Mode) -> dict[str, Any]:
 
 
 def linear_record(m: LinearModel) -> dict[str, Any]:
-    """``linearize --json``: states, inputs, A, B, eigenvalues ([re, im]), modes, trim, units."""
+    """``linearize --json``: states, inputs, A, B, eigenvalues ([re, im]), modes, trim, units.
+
+    A, B and the unit lists are in the units shown (:func:`display_model`)."""
+    m = display_model(m)
     return {
         "aircraft": m.aircraft,
         "states": list(m.states),
@@ -121,13 +155,14 @@ def linear_tables(m: LinearModel) -> None:
     Compact tables (no vertical rules, units of the narrow columns on a second header
     line) so that five states fit 80 terminal columns; narrower, the tables split by columns.
     """
+    m = display_model(m)
     cols = [f"{s} [{u}]" for s, u in zip(m.states, m.state_units)]
     rows_a = [[f"{s}' [{_DOT_UNIT[u]}]"] + [sig(float(v)) for v in m.A[i]]
               for i, (s, u) in enumerate(zip(m.states, m.state_units))]
     unit_in = ["hp" if u == "hp" else ("0..1" if u == "fraction" else u) for u in m.input_units]
     a = _left(table(f"{m.aircraft}: linear model x' = A x + B u about the {m.trim.kind} trim", ["A", *cols], rows_a,
-                    caption=f"trim: {point_words(m.trim)}\nA[i, j] = d(x_i')/d(x_j); states left out are held at trim",
-                    compact=True))
+                    caption=f"trim: {units.words(point_words(m.trim))}\n"
+                            "A[i, j] = d(x_i')/d(x_j); states left out are held at trim", compact=True))
     b = _left(table("B: d(x_i')/d(u_k)", ["B", *(f"{n} [{u}]" for n, u in zip(m.inputs, unit_in))],
                     [[f"{s}' [{_DOT_UNIT[u]}]"] + [sig(float(v)) for v in m.B[i]]
                      for i, (s, u) in enumerate(zip(m.states, m.state_units))], compact=True))
@@ -149,8 +184,10 @@ def linear_csv_files(m: LinearModel) -> dict[str, bytes]:
 
     A.csv and B.csv: a ``state`` column with the row's state key, then one column per state
     (input) key, so A.csv row ``alpha_rad`` column ``V_ft_s`` is d(alpha')/dV. eigenvalues.csv:
-    one row per eigenvalue with its mode's numbers.
+    one row per eigenvalue with its mode's numbers. In the units shown (:func:`display_model`):
+    in SI the keys say so (``V_m_s``, ``throttle_kW``).
     """
+    m = display_model(m)
     sk, ik = state_keys(m), input_keys(m)
     header = ["re_rad_s", "im_rad_s", "mode", "wn_rad_s", "zeta", "period_s", "time_constant_s", "t_half_s",
               "t_double_s"]
@@ -173,9 +210,12 @@ def mat_bytes(m: LinearModel) -> bytes:
     Variables: A, B, C, D (doubles), state_names, state_units, input_names, input_units
     (cell arrays of strings), eigenvalues (complex column), aircraft, angles (strings),
     and the trim: V_ft_s, alpha_rad, theta_rad, gamma_rad, elevator_rad, throttle, h_ft.
+    In SI units (:func:`display_model`) A, B, the units and the trim are SI: V_m_s, h_m,
+    throttle in kW for a power model.
     """
     from scipy.io import savemat
 
+    m = display_model(m)
     n, k = m.B.shape
     p = m.trim.solution
 
@@ -189,8 +229,9 @@ def mat_bytes(m: LinearModel) -> bytes:
         "state_names": cell(m.states), "state_units": cell(m.state_units),
         "input_names": cell(m.inputs), "input_units": cell(m.input_units),
         "eigenvalues": m.eigenvalues.reshape(-1, 1), "aircraft": m.aircraft, "angles": m.angles,
-        "V_ft_s": p.V_ft_s, "alpha_rad": p.alpha_rad, "theta_rad": p.theta_rad, "gamma_rad": p.gamma_rad,
-        "elevator_rad": p.elevator_rad, "throttle": p.throttle, "h_ft": m.trim.h_ft,
+        **units.record({"V_ft_s": p.V_ft_s, "alpha_rad": p.alpha_rad, "theta_rad": p.theta_rad,
+                        "gamma_rad": p.gamma_rad, "elevator_rad": p.elevator_rad, "throttle": p.throttle,
+                        "h_ft": m.trim.h_ft}, m.trim.throttle_unit),
     }
     buf = io.BytesIO()
     savemat(buf, data, oned_as="column")
@@ -314,12 +355,13 @@ def rows_table(title: str, records: list[dict[str, Any]], swept: list[tuple[str,
 
     solved = [r for r in records if r["solved"]]
     quantities = [("short period", "wn_rad_s"), ("short period", "zeta"), ("phugoid", "wn_rad_s"), ("phugoid", "zeta")]
-    writers = [column_format([r[k] for r in records]) for k, _ in swept]
+    shown = [(k, h, key_factor(k)) for k, h in swept]
+    writers = [column_format([float(r[k]) * f for r in records]) for k, _, f in shown]
     formats = [column_format([named(r, n, f) for r in solved], 3) for n, f in quantities]
     re_format = column_format([r["max_real_rad_s"] for r in solved], 3)
     out = []
     for r in records:
-        cells = [w(float(r[k])) for (k, _), w in zip(swept, writers)]
+        cells = [w(float(r[k]) * f) for (k, _, f), w in zip(shown, writers)]
         if not r["solved"]:
             out.append([*cells, "", "", "", "", "", "no trim"])
             continue
@@ -329,9 +371,9 @@ def rows_table(title: str, records: list[dict[str, Any]], swept: list[tuple[str,
     notes.append("SP: short period, PH: phugoid; '—': the row has no such pair (its real roots are in 'note')")
     if not all(r["solved"] for r in records):
         notes.append("'no trim': the reason is in --json")
-    headers = [h for _, h in swept] + ["SP wn\n[rad/s]", "SP\nzeta", "PH wn\n[rad/s]", "PH\nzeta", "max Re\n[1/s]",
-                                       "note"]
-    t = table(title, headers, out, caption="\n".join(notes), compact=True)
+    headers = [h for _, h, _ in shown] + ["SP wn\n[rad/s]", "SP\nzeta", "PH wn\n[rad/s]", "PH\nzeta",
+                                          "max Re\n[1/s]", "note"]
+    t = table(units.words(title), headers, out, caption="\n".join(notes), compact=True)
     _wrap_last(t, headers, out)
     print_tables(t)
 

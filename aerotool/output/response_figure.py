@@ -2,13 +2,15 @@
 
 The Bode panels share a log frequency axis with a dotted line at each mode's natural
 frequency; the time panel shows the linear response, the nonlinear one over it when
-compared, the steady state and the peak. matplotlib is imported inside the functions
-only (through :mod:`aerotool.output.figures`).
+compared, the steady state and the peak. With lists or ranges, :func:`overlay_figure_bytes`
+draws the curves of several rows over each other, one colour per row. matplotlib is imported
+inside the functions only (through :mod:`aerotool.output.figures`).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -73,7 +75,10 @@ def _time(ax: Any, r: ResponseResult) -> None:
 
 
 def response_figure_bytes(r: ResponseResult, fmt: str = "png") -> bytes:
-    """Bode panels (if computed) over the time response (if computed), rendered to bytes."""
+    """Bode panels (if computed) over the time response (if computed), rendered to bytes, in the units shown."""
+    from aerotool.output.response_view import display_result
+
+    r = display_result(r)
     rows = (2 if r.bode is not None else 0) + (1 if r.time is not None else 0)
     fig, axes = new_figure(rows, 1, size_in=(8.0, 3.0 * rows + 0.6), squeeze=False)
     k = 0
@@ -82,4 +87,78 @@ def response_figure_bytes(r: ResponseResult, fmt: str = "png") -> bytes:
         k = 2
     if r.time is not None:
         _time(axes[k][0], r)
+    return figure_bytes(fig, fmt)
+
+
+# --- ranges: the curves of many rows overlaid ----------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Overlay:
+    """The responses of some rows of a range, for :func:`overlay_figure_bytes`.
+
+    Attributes
+    ----------
+    title : str
+    curves : tuple of (label, ResponseResult)
+        Each drawn row's legend label (its swept values) and result, in the order drawn.
+    note : str
+        What was drawn (``10 of 41 rows, evenly spaced``), said under the title.
+    """
+
+    title: str
+    curves: tuple[tuple[str, ResponseResult], ...]
+    note: str = ""
+
+
+def _colors(n: int) -> list[Any]:
+    from aerotool.output.figures import pyplot
+
+    cmap = pyplot().get_cmap("viridis")
+    return [cmap(0.9 * k / max(n - 1, 1)) for k in range(n)]
+
+
+def _bode_overlay(ax_mag: Any, ax_phase: Any, o: Overlay, colors: list[Any]) -> None:
+    tf = o.curves[0][1].tf
+    for (label, r), color in zip(o.curves, colors):
+        assert r.bode is not None
+        order = np.argsort(r.bode.frequency_rad_s)
+        w = r.bode.frequency_rad_s[order]
+        ax_mag.semilogx(w, r.bode.magnitude_db[order], color=color, lw=1.4, label=label)
+        ax_phase.semilogx(w, r.bode.phase_deg[order], color=color, lw=1.4)
+    style_axes(ax_mag, f"Bode plot of {tf.output_name}/{tf.input_name}", "frequency [rad/s]",
+               f"magnitude [dB re 1 {tf.gain_unit}]")
+    style_axes(ax_phase, "phase (continuous)", "frequency [rad/s]", "phase [deg]")
+    ax_mag.legend(fontsize=8, loc="best")
+
+
+def _time_overlay(ax: Any, o: Overlay, colors: list[Any], legend: bool) -> None:
+    first = o.curves[0][1]
+    t, tf = first.time, first.tf
+    assert t is not None
+    for (label, r), color in zip(o.curves, colors):
+        assert r.time is not None
+        ax.plot(r.time.t_s, r.time.y, color=color, lw=1.4, label=label)
+    unit = tf.input_unit + (" s" if t.kind == "impulse" else "")
+    article = "an" if tf.input_name[0] in "aeiou" else "a"
+    style_axes(ax, f"{tf.output_name} after {article} {tf.input_name} {t.kind} of {t.amplitude:.4g} {unit} "
+                   "(change from trim, linear)", "time [s]", f"{tf.output_name} [{tf.output_unit}]")
+    if legend:
+        ax.legend(fontsize=8, loc="best")
+
+
+def overlay_figure_bytes(o: Overlay, fmt: str = "png") -> bytes:
+    """The Bode panels (if computed) over the time response (if computed) of every curve of `o`, one colour per
+    row (its swept values in the legend), rendered to bytes. The results must be in the units shown."""
+    first = o.curves[0][1]
+    rows = (2 if first.bode is not None else 0) + (1 if first.time is not None else 0)
+    fig, axes = new_figure(rows, 1, size_in=(8.5, 3.0 * rows + 0.9), squeeze=False)
+    colors = _colors(len(o.curves))
+    k = 0
+    if first.bode is not None:
+        _bode_overlay(axes[0][0], axes[1][0], o, colors)
+        k = 2
+    if first.time is not None:
+        _time_overlay(axes[k][0], o, colors, legend=first.bode is None)
+    fig.suptitle(o.title + (f"\n{o.note}" if o.note else ""), fontsize=11)
     return figure_bytes(fig, fmt)

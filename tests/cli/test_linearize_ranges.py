@@ -47,7 +47,9 @@ def assert_close(a: Any, b: Any, path: str = "") -> None:
         for x, y in zip(a, b):
             assert_close(x, y, path)
     elif isinstance(a, float):
-        assert b == pytest.approx(a, rel=1e-10, abs=1e-13), path
+        # a trim's residuals are rounding noise (1e-13 lb of a 2650 lb weight): equal as noise, not digit by digit
+        noise = 1e-9 if ".residual." in path else 1e-13
+        assert b == pytest.approx(a, rel=1e-10, abs=noise), path
     else:
         assert a == b, path
 
