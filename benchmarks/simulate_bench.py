@@ -14,6 +14,9 @@ by a warm-up run, as after ``pip install``):
 2. ``aerotool simulate cessna182 --throttle 100 --perturb alpha=1 --set mass.x_cm=-0.1:0.1:0.002
    --json`` (101 flights of 100 s, one batched integration) against the same command with
    ``--x-cm -0.1`` (one flight). Printed: the ratio (goal <= 5).
+3. The same 101 flights and the one flight through a vertical 1-cosine gust (``--gust
+   1-cos:15ft/s@5s,300ft``): each flight restarts where its own gust starts and ends. Printed:
+   the ratio, for reference (no goal: the batch only saves the per-flight start-up there).
 
 Also the in-process core time of the single flight, for reference.
 """
@@ -37,6 +40,7 @@ SINGLE = ["simulate", "cessna182", "--throttle", "100", "--elevator-input", "ste
 BATCH = ["simulate", "cessna182", "--throttle", "100", "--perturb", "alpha=1", "--set", "mass.x_cm=-0.1:0.1:0.002",
          "--json"]
 ONE_OF_BATCH = ["simulate", "cessna182", "--throttle", "100", "--perturb", "alpha=1", "--x-cm", "-0.1", "--json"]
+GUST = ["--gust", "1-cos:15ft/s@5s,300ft"]
 
 JSBSIM_SCRIPT = f"""
 import os, sys
@@ -139,6 +143,10 @@ def main() -> None:
     one = median_wall([*ours, *ONE_OF_BATCH], args.runs)
     print(f"batched flights: 101 flights {batch:.3f} s, one flight {one:.3f} s (whole process, median of "
           f"{args.runs}): ratio {batch / one:.2f} (goal <= 5: {'met' if batch / one <= 5 else 'NOT met'})")
+    batch = median_wall([*ours, *BATCH, *GUST], args.runs)
+    one = median_wall([*ours, *ONE_OF_BATCH, *GUST], args.runs)
+    print(f"batched flights through a gust: 101 flights {batch:.3f} s, one flight {one:.3f} s (whole process, "
+          f"median of {args.runs}): ratio {batch / one:.2f}")
 
 
 if __name__ == "__main__":

@@ -13,6 +13,7 @@ from aerotool.cli import options
 from aerotool.cli.simulate_options import (
     AirOptions,
     Alpha0Opt,
+    BatchRun,
     CsvOpt,
     DtOpt,
     DurationOpt,
@@ -107,13 +108,19 @@ def simulate(
     path is checked before the run, and nothing is written if it fails.
 
     Lists and ranges (a,b,c or START:STOP:STEP, units allowed) in --throttle, --speed,
-    --elevator, --gamma, a --perturb value (alpha=0:2:0.5), an input's amplitude
+    --elevator, --gamma, --x-cm, a --perturb value (alpha=0:2:0.5), an input's amplitude
     (step:0:2:0.5deg@2s) or --set KEY=... fly every combination as one batched array
-    integration in still air (each flight with its own steps and events; no --schedule or
-    wind). --set mass.x_cm=LIST|RANGE stays one batch; any other swept --set key builds one
-    aircraft per value and one batch each. Output: a summary row per flight (table, --json
-    rows, --csv FILE), --csv DIR/ one time history per flight (named by its values), --png
-    DIR flights.png (alpha, q, theta, V, h of every flight).
+    integration, each flight with its own steps and events, through the same --wind,
+    --wind-shear, gusts and --schedule as a single flight (a gust's length flown at that
+    flight's starting airspeed) and the same --turbulence seed for every flight (drawn once
+    and printed when --seed is not given; each flight meets that frozen field at its own
+    airspeed). --x-cm or --set mass.x_cm=LIST|RANGE stays one batch; any other swept --set
+    key builds one aircraft per value and one batch each. A flight without a result (no
+    trim, a start outside the model, the state left the model, the integration failed)
+    gets solved false and its reason in its row, the others fly on; exit 0 with a warning
+    naming them, exit 1 if no flight has a result. Output: a summary row per flight (table,
+    --json rows, --csv FILE), --csv DIR/ one time history per flight (named by its values),
+    --png DIR flights.png (alpha, q, theta, V, h of every flight).
 
     --pivot integrates J alpha'' - qbar S cbar^2/2V CM_alphadot alpha' - qbar S cbar CM(alpha) = 0
     at a fixed --speed for every --x-cm pivot position together, and classifies each:
@@ -136,6 +143,8 @@ def simulate(
         aerotool simulate cessna182 --throttle 100 --turbulence moderate --seed 7 --png rough/
 
         aerotool simulate cessna182 --throttle 100 --perturb alpha=1 --set mass.x_cm=-0.1:0.1:0.002 --png cg/
+
+        aerotool simulate cessna182 --throttle 80:160:20 --x-cm 0,0.1 --gust 1-cos:15ft/s@5s,300ft
 
         aerotool simulate transport --pivot --speed 400 --x-cm 0.25,0,-0.2588,-0.5 --png pivot.png
 
@@ -224,17 +233,43 @@ def _run_batch(opts: SimulateOptions) -> None:
 
     outputs = _batch_plan(opts.outputs, run_inputs(opts))
     run = batch_run(opts)
-    flights: list[tuple[dict[str, float], object]] = []
+    flights: list[tuple[dict[str, float], Trajectory | Exception]] = []
     with progress_bar("simulating", "s") as progress:
         for ac, starts, inputs, xs, values in run.groups:
-            result = simulate_batch(ac, starts, inputs, xs, run.duration_s, run.dt_s, run.exact_moment, progress)
+            result = simulate_batch(ac, starts, inputs, xs, run.duration_s, run.dt_s, run.exact_moment, progress,
+                                    wind=run.wind)
             flights += list(zip(values, result, strict=True))
-    _render_batch(run.groups[0][0].name, run.keys, flights, outputs, opts, run.duration_s, run.dt_s)
+    _batch_messages(run, flights, opts)
+    _render_batch(run, flights, outputs, opts)
 
 
-def _render_batch(aircraft: str, keys: tuple[str, ...], flights: list, outputs: Plan, opts: SimulateOptions,
-                  duration_s: float, dt_s: float) -> None:
-    from aerotool.output.console import warn
+def _batch_messages(run: BatchRun, flights: list[tuple[dict[str, float], Trajectory | Exception]],
+                    opts: SimulateOptions) -> None:
+    """On stderr: the flights without a result (by their values), the flights with warnings, the turbulence seed."""
+    from aerotool.cli.ranges import NAMED_ROWS
+    from aerotool.output.console import info, warn
+    from aerotool.output.simulate_view import end_text, flight_failure, flight_label
+
+    failed = [f"{flight_label(v)}: {end_text(tr)}" for v, tr in flights if flight_failure(tr) is not None]
+    if failed:
+        named = "; ".join(failed[:NAMED_ROWS]) + ("; ..." if len(failed) > NAMED_ROWS else "")
+        warn(f"{len(failed)} of {len(flights)} flights have no result ({named}); each row's reason says why")
+    warned = [(v, tr) for v, tr in flights
+              if isinstance(tr, Trajectory) and (tr.warnings or (tr.trim is not None and tr.trim.warnings))]
+    if warned:
+        v, tr = warned[0]
+        first = (*(tr.trim.warnings if tr.trim is not None else ()), *tr.warnings)[0]
+        warn(f"{len(warned)} of {len(flights)} flights have warnings (each row's warnings); the first "
+             f"({flight_label(v)}): {first}")
+    turbulence = run.wind.turbulence if run.wind is not None else None
+    if turbulence is not None and opts.flight.air.seed is None:
+        info(f"turbulence seed {turbulence.seed}, the same for every flight (repeat them with --seed "
+             f"{turbulence.seed})")
+
+
+def _render_batch(run: BatchRun, flights: list[tuple[dict[str, float], Trajectory | Exception]], outputs: Plan,
+                  opts: SimulateOptions) -> None:
+    """Every output rendered to memory, then written; the JSON or the table; exit 1 if no flight has a result."""
     from aerotool.output.files import csv_bytes, emit_json, write_all
     from aerotool.output.simulate_view import (
         batch_columns,
@@ -244,35 +279,44 @@ def _render_batch(aircraft: str, keys: tuple[str, ...], flights: list, outputs: 
         flight_file_name,
     )
 
-    unsolved = [", ".join(f"{k}={v:.6g}" for k, v in values.items()) for values, tr in flights
-                if isinstance(tr, Exception)]
-    if unsolved:
-        warn(f"no trim for {len(unsolved)} of {len(flights)} flights ({'; '.join(unsolved[:8])}"
-             f"{'; ...' if len(unsolved) > 8 else ''}): not flown, each row says why")
-    if len(unsolved) == len(flights):
-        from aerotool.core.errors import NoSolutionError
-
-        raise NoSolutionError(f"no trim for any of the {len(flights)} flights: {flights[0][1]}")
+    ac = run.groups[0][0]
+    flown = [(v, tr) for v, tr in flights if isinstance(tr, Trajectory)]
     contents: dict[str, bytes | dict[str, bytes]] = {}
     target = outputs.target("--csv")
     if target is not None:
         if target.kind == "dir":
-            contents["--csv"] = {flight_file_name(v): csv_bytes(*flight_columns(tr)) for v, tr in flights
-                                 if isinstance(tr, Trajectory)}
+            contents["--csv"] = {flight_file_name(v): csv_bytes(*flight_columns(tr)) for v, tr in flown}
         else:
-            contents["--csv"] = csv_bytes(*batch_columns(keys, flights))
-    if outputs.target("--png") is not None:
+            contents["--csv"] = csv_bytes(*batch_columns(run.keys, flights))
+    if outputs.target("--png") is not None and flown:
         from aerotool.cli.simulate_options import BATCH_FIGURE
         from aerotool.output.simulate_figures import batch_figure
 
-        contents["--png"] = {BATCH_FIGURE: batch_figure(aircraft, flights, keys)}
+        contents["--png"] = {BATCH_FIGURE: batch_figure(ac.name, flights, run.keys, run.headers)}
     write_all(outputs, contents)
-    if outputs.uses_stdout:
+    if not outputs.uses_stdout:
+        if opts.outputs.json:
+            emit_json(batch_record(ac.name, run.keys, flights, run.duration_s, run.dt_s,
+                                   ac.propulsion.throttle_unit))
+        else:
+            batch_tables(ac.name, run.keys, flights, run.headers)
+    _none_solved(flights)
+
+
+def _none_solved(flights: list[tuple[dict[str, float], Trajectory | Exception]]) -> None:
+    """Exit 1 (or 2 for starts outside the model) when no flight has a result: the first one's reason."""
+    from aerotool.core.errors import AerotoolError, NoSolutionError
+    from aerotool.output.simulate_view import flight_failure, flight_label
+
+    reasons = [flight_failure(tr) for _, tr in flights]
+    if any(r is None for r in reasons):
         return
-    if opts.outputs.json:
-        emit_json(batch_record(aircraft, keys, flights, duration_s, dt_s))
-    else:
-        batch_tables(aircraft, keys, flights)
+    kinds = {type(tr) for _, tr in flights}
+    kind: type[AerotoolError] = NoSolutionError  # mixed reasons, no trim, or every flight left the model
+    if len(kinds) == 1 and issubclass(first := kinds.pop(), AerotoolError):
+        kind = first  # every flight failed alike: its exit code (2 for starts outside the model)
+    raise kind(f"none of the {len(flights)} flights has a result; the first ({flight_label(flights[0][0])}): "
+               f"{reasons[0]}")
 
 
 def register(app: typer.Typer) -> None:

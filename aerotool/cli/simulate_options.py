@@ -8,7 +8,7 @@ pivot's are parsed in :mod:`aerotool.cli.pivot`). Every problem is an
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Annotated, Any, Literal, Optional, cast
 
@@ -21,7 +21,7 @@ from aerotool.cli.trim_options import TrimOptions, throttle_value, trim_spec
 from aerotool.core.aircraft import Aircraft
 from aerotool.core.constants import DEG_PER_RAD, FT_LB_S_PER_HP
 from aerotool.core.errors import InputError
-from aerotool.core.inputs import SIGNAL_KINDS, ControlInputs, Signal, SignalKind
+from aerotool.core.inputs import SIGNAL_KINDS, ControlInputs, Schedule, Signal, SignalKind
 from aerotool.core.simulate import StateStart, TrimStart
 from aerotool.core.trim_domain import ELEVATOR_DOMAIN_RAD
 from aerotool.core.turbulence import INTENSITIES, Intensity, Turbulence
@@ -311,12 +311,9 @@ def flight_run(opts: SimulateOptions) -> FlightRun:
     for name, value in (("--alpha0", opts.pivot.alpha0), ("--rate0", opts.pivot.rate0)):
         if value is not None:
             raise InputError(f"{name} is for --pivot; free flight starts from a trim or --initial")
-    x_cm = opts.run.x_cm
-    if x_cm is not None and ("," in x_cm or ":" in x_cm):
-        raise InputError(f"--x-cm: free flight takes one mass-centre position (a list is for --pivot), got {x_cm!r}")
     duration_s, dt_s = opts.times()
     run, flight = opts.run, opts.flight
-    ac, h_alt = common.load(run.aircraft, run.sets, x_cm, flight.z_cm, run.altitude, run.density)
+    ac, h_alt = common.load(run.aircraft, run.sets, run.x_cm, flight.z_cm, run.altitude, run.density)
     start = _start(ac, opts.trim, flight, h_alt if run.altitude is not None else None)
     inputs = _inputs(ac, flight)
     return FlightRun(ac, start, inputs, duration_s, dt_s, opts.trim.moment == Moment.exact, air_mass(flight.air))
@@ -540,6 +537,10 @@ class BatchRun:
         values that made it (row key -> value, in the key's unit).
     keys : tuple of str
         The swept row keys, in order.
+    headers : tuple of str
+        Their table headers, with the unit shown (``V\\n[m/s]`` in SI units).
+    wind : Wind or None
+        The air every flight flies through (turbulence with its seed: the same for all).
     """
 
     groups: list[tuple[Aircraft, list[TrimStart | StateStart], list[ControlInputs], list[float],
@@ -548,6 +549,8 @@ class BatchRun:
     duration_s: float
     dt_s: float
     exact_moment: bool
+    headers: tuple[str, ...] = ()
+    wind: Wind | None = None
 
 
 def _split_pairs(text: str) -> list[str]:
@@ -615,9 +618,7 @@ def is_batch(opts: SimulateOptions) -> bool:
     from aerotool.model.overrides import swept_override
 
     t, f = opts.trim, opts.flight
-    # --x-cm with several values stays refused for free flight (tests/cli/test_simulate.py asserts it); the
-    # mass-centre sweep is --set mass.x_cm=LIST|RANGE. Adding opts.run.x_cm here enables --x-cm ranges too.
-    multi = any(ranges.is_multi(v) for v in (t.throttle, t.speed, t.elevator, t.gamma))
+    multi = any(ranges.is_multi(v) for v in (t.throttle, t.speed, t.elevator, t.gamma, opts.run.x_cm))
     multi |= any(swept_override(s) is not None for s in opts.run.sets)
     multi |= bool(_swept_perturbation(f.perturb)[1]) if f.perturb is not None else False
     return multi or any(ranges.is_multi(text.partition(":")[2].partition("@")[0])
@@ -632,9 +633,6 @@ def batch_run(opts: SimulateOptions) -> BatchRun:
     """Parse a free flight with lists or ranges into the flights of every combination (cartesian product)."""
     from aerotool.cli import ranges
 
-    if opts.flight.schedule is not None or opts.flight.air.given or opts.flight.air.turbulence is not None:
-        raise InputError("lists and ranges fly every combination as one batch in still air: --schedule, --wind, "
-                         "--wind-shear, --gust, --gust-u and --turbulence are for a single flight")
     duration_s, dt_s = opts.times()
     run, flight = opts.run, opts.flight
     sets, x_axes = _mass_centre_axes(run.sets, run.x_cm)
@@ -651,15 +649,18 @@ def batch_run(opts: SimulateOptions) -> BatchRun:
     th_kept, th_axes = _swept_signals("--throttle-input", flight.throttle_input, "throttle", ac0)
     axes = trim_axes + x_axes + p_axes + [a for a, _ in el_axes] + [a for a, _ in th_axes]
     ranges.check_size(ranges.grid_size(axes) * len(variants.aircraft), "flights")
+    wind = air_mass(flight.air)
+    wind = None if wind is None else wind.seeded()
     internal = ranges.grid(axes)
     shown = dict(zip([a.key for a in axes], (m.ravel() for m in np.meshgrid(*(a.values for a in axes),
                                                                                 indexing="ij")), strict=True))
     base_trim = _first_values(opts.trim, trim_axes, ac0)
     first_flight = FlightOptions(flight.initial, perturb_text, flight.height, el_kept, th_kept, None, flight.z_cm)
+    schedule = _schedule(flight.schedule)
     groups = []
     for ac, made in zip(variants.aircraft, variants.sets, strict=True):
         base = _start(ac, base_trim, first_flight, variants.h_ft if run.altitude is not None else None)
-        signals = _inputs(ac, first_flight)
+        signals = replace(_inputs(ac, first_flight), schedule=schedule)
         starts, inputs, xs, values = [], [], [], []
         for r in range(ranges.grid_size(axes)):
             row = {k: float(v[r]) for k, v in internal.items()}
@@ -668,8 +669,16 @@ def batch_run(opts: SimulateOptions) -> BatchRun:
             xs.append(row.get("x_cm", ac.x_cm))
             values.append({**made.values, **{k: float(v[r]) for k, v in shown.items()}})
         groups.append((ac, starts, inputs, xs, values))
-    keys = tuple(a.key for a in variants.axes) + tuple(a.key for a in axes)
-    return BatchRun(groups, keys, duration_s, dt_s, opts.trim.moment == Moment.exact)
+    every = (*variants.axes, *axes)
+    return BatchRun(groups, tuple(a.key for a in every), duration_s, dt_s, opts.trim.moment == Moment.exact,
+                    tuple(ranges.header(a) for a in every), wind)
+
+
+def _schedule(path: str | None) -> Schedule | None:
+    """--schedule, read once for every flight (standard input can be read only once)."""
+    from aerotool.model.schedule import read_schedule
+
+    return None if path is None else read_schedule(path, f"--schedule {path}")
 
 
 def flight_trim_given(t: TrimOptions) -> bool:
@@ -716,8 +725,6 @@ _STATE_INDEX = {"V": 0, "alpha": 1, "theta": 2, "gamma": 2, "q": 3, "p": 4, "h":
 
 def _flight_start(base: TrimStart | StateStart, row: dict[str, float]) -> TrimStart | StateStart:
     """The base start with one flight's swept trim values and perturbations."""
-    from dataclasses import replace
-
     d = list(base.perturbation)
     for key, value in row.items():
         if key.startswith("perturb_"):
@@ -731,11 +738,10 @@ def _flight_start(base: TrimStart | StateStart, row: dict[str, float]) -> TrimSt
 def _flight_inputs(signals: ControlInputs, el_axes: list[Any], th_axes: list[Any], row: dict[str, float],
                    ac: Aircraft) -> ControlInputs:
     """The fixed inputs plus one flight's swept-amplitude ones."""
-    from dataclasses import replace
-
     def swept(option: str, control: str, pairs: list[Any]) -> tuple[Signal, ...]:
         return tuple(replace(parse_signal(option, template.format("0"), control, ac), amplitude=row[axis.key])
                      for axis, template in pairs)
 
     return ControlInputs(elevator=signals.elevator + swept("--elevator-input", "elevator", el_axes),
-                         throttle=signals.throttle + swept("--throttle-input", "throttle", th_axes))
+                         throttle=signals.throttle + swept("--throttle-input", "throttle", th_axes),
+                         schedule=signals.schedule)

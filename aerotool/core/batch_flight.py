@@ -1,24 +1,39 @@
 """Many free flights as one array integration: DOP853 on a stacked state, every flight with its own steps.
 
 The flights of a batch share the aircraft's data but each has its own starting state,
-controls (per smooth segment of the inputs) and mass-centre position (the ``x_cm`` array
-override of :func:`aerotool.core.dynamics.state_derivative`, 4.16 with 4.15, evaluated for
-all flights in one call). Each row is stepped exactly as one flight is by
+controls, mass-centre position (the ``x_cm`` array override of
+:func:`aerotool.core.dynamics.state_derivative`, 4.16 with 4.15, evaluated for all flights
+in one call) and air mass. Each row is stepped exactly as one flight is by
 :class:`aerotool.core.integration.Dop853` (the same tableau, initial step, error estimate
 and step-size control), but all rows at once: a stage is one array call of the
-derivative. Independent steps rather than one common step from the worst case: every
-flight takes the steps it would take alone (so a batch agrees with single runs to the
-integration's accuracy) and no flight pays for another's short period; a row that
-finishes, or stops at an event, leaves the arrays (masked) while the others continue.
+derivative, each row at its own time. Independent steps rather than one common step
+from the worst case: every flight is stepped by the rule it follows alone and no flight
+pays for another's short period; a row that finishes, stops at an event or fails leaves
+the arrays (masked) while the others continue. The array arithmetic rounds differently
+from the scalar closure of a single run, and the step-size control turns that into step
+sizes a little different from the single run's (a part in 1e7 at once, more over a long
+smooth stretch), so a batched flight agrees with its single run to the integration's
+accuracy: within 1e-9 of each state's range in the tests (restarted often, as in
+turbulence, to about 1e-13), and up to about 1e-6 of a small pitch-rate range over 100 s
+of a gently perturbed flight.
+
+Each flight also has its own smooth segments (:mod:`aerotool.core.batch_laws`): it is
+restarted where its own inputs jump, where its own gusts start and end and at the knots
+of its own turbulence series, exactly where the single flight restarts. Wind, gusts,
+turbulence and schedules are flown as the single flight flies them: one
+:class:`~aerotool.core.wind.Wind` for the batch, turned into each flight's field at that
+flight's starting height and airspeed (a gust given as a distance is flown at its
+starting airspeed; the turbulence is the same seed, so the same frozen field, flown at its
+airspeed: what the single flight with that seed meets).
 
 Each flight stops at its own events (ground contact, leaving the model), located on its
-dense output as the single-flight driver does. A failure of any flight (non-finite state,
-step-size collapse, work bound) stops the batch with :class:`SimulationError` naming it.
+dense output as the single-flight driver does. A flight that fails (no trim, a starting
+state outside the model, a non-finite state, a step-size collapse, the work bound) gets
+its error in place of a trajectory; the others fly on.
 """
 
 from __future__ import annotations
 
-import itertools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
@@ -28,14 +43,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from aerotool.core.aircraft import Aircraft
+from aerotool.core.batch_laws import BatchAir, BatchControls, batch_controls, segment_edges
 from aerotool.core.dynamics import state_derivative
-from aerotool.core.errors import NoSolutionError, ParameterError, SimulationError
+from aerotool.core.errors import AerotoolError, InputError, NoSolutionError, ParameterError, SimulationError
 from aerotool.core.inputs import ControlInputs
 from aerotool.core.integration import (
     DOP853_TABLEAU,
     MAX_FACTOR,
     MIN_FACTOR,
     MIN_STEP_S,
+    PROJECT_AFTER,
     SAFETY,
     STIFF_STEPS,
     brentq,
@@ -52,14 +69,19 @@ from aerotool.core.simulate import (
     StateStart,
     TrimStart,
     _check_start,
+    _describe,
     _Flight,
     _flight_crossings,
+    _restart_allowance,
     _trajectory,
     make_event,
 )
 from aerotool.core.stall import alpha_range
 from aerotool.core.trajectory import EventKind, Trajectory
 from aerotool.core.trim import TrimResult, trim_many
+from aerotool.core.wind import Wind, WindField
+
+__all__ = ["BatchAir", "BatchControls", "BatchFlown", "fly_batch", "simulate_batch"]
 
 _C = np.array(DOP853_TABLEAU["C"])
 _A = [np.array(row) for row in DOP853_TABLEAU["A"]]
@@ -75,23 +97,6 @@ Guards = Callable[[NDArray], NDArray]
 
 
 @dataclass(frozen=True, eq=False)
-class BatchControls:
-    """The controls of every flight on every smooth segment of the inputs.
-
-    Attributes
-    ----------
-    edges_s : ndarray, shape (k + 1,)
-        0, the breakpoints, the run's end.
-    elevator_rad, throttle : ndarray, shape (n, k)
-        Per flight, the constant controls on each segment.
-    """
-
-    edges_s: NDArray
-    elevator_rad: NDArray
-    throttle: NDArray
-
-
-@dataclass(frozen=True, eq=False)
 class BatchFlown:
     """What :func:`fly_batch` returns, per flight.
 
@@ -104,12 +109,15 @@ class BatchFlown:
         The event (index into the guards, time, state) that stopped the flight.
     evaluations : ndarray of int, shape (n,)
         Derivative evaluations spent on each flight.
+    failures : list of SimulationError or None
+        Why a flight's integration failed (its samples then end where it failed).
     """
 
     t_s: list[NDArray]
     state: list[NDArray]
     stop: list[tuple[int, float, NDArray] | None]
     evaluations: NDArray
+    failures: list[SimulationError | None]
 
 
 @dataclass
@@ -127,22 +135,20 @@ class _Rows:
     g: NDArray
     next_sample: NDArray
     rejected: NDArray
+    budget: NDArray
 
 
 def fly_batch(ac: Aircraft, y0: NDArray, controls: BatchControls, t_eval: NDArray, atol: Sequence[float],
               rtol: float, guards: Guards, exact_moment: bool = False, x_cm: NDArray | None = None,
-              budget: int = 300_000, progress: Progress | None = None,
-              name: Callable[[int], str] = lambda i: f"flight {i + 1}") -> BatchFlown:
-    """Integrate the flights from `y0` (n, 6) over ``controls.edges_s``, sampling each at `t_eval`.
+              budget: int | ArrayLike = MAX_EVALUATIONS, progress: Progress | None = None,
+              air: BatchAir | None = None) -> BatchFlown:
+    """Integrate the flights from `y0` (n, 6) over their segments (``controls.edges_s``), sampling each at `t_eval`.
 
-    `budget` bounds each flight's derivative evaluations as one run's. `name(i)` names
-    flight i in failure messages.
-
-    Raises
-    ------
-    SimulationError
-        A flight's derivative is not finite at a segment start, its state became non-finite,
-        its step size collapsed (stiff) or it passed the work bound.
+    `budget` bounds each flight's derivative evaluations as one run's (one number, or one
+    per flight); `air` is the flights' moving air (None: still air). A flight whose
+    derivative is not finite at a segment start, whose state becomes non-finite, whose step
+    size collapses (stiff) or which passes the work bound stops with its
+    :class:`SimulationError` in ``failures``; the others continue.
     """
     n = y0.shape[0]
     xs = np.full(n, ac.x_cm) if x_cm is None else np.asarray(x_cm, dtype=float)
@@ -152,16 +158,17 @@ def fly_batch(ac: Aircraft, y0: NDArray, controls: BatchControls, t_eval: NDArra
     rows = _Rows(t=np.zeros(n), y=np.array(y0, dtype=float), f=np.zeros((n, 6)), h_abs=np.zeros(n),
                  segment=np.zeros(n, dtype=int), running=np.ones(n, dtype=bool), nfev=np.zeros(n, dtype=int),
                  small=np.zeros(n, dtype=int), g=guards(np.asarray(y0, dtype=float)),
-                 next_sample=np.zeros(n, dtype=int), rejected=np.zeros(n, dtype=bool))
-    stepper = _Stepper(ac, controls, xs, atol_v, rtol, exact_moment, name)
-    stepper.restart(rows, np.arange(n))
-    duration = float(controls.edges_s[-1])
+                 next_sample=np.zeros(n, dtype=int), rejected=np.zeros(n, dtype=bool),
+                 budget=np.broadcast_to(np.asarray(budget, dtype=int), (n,)).copy())
+    stepper = _Stepper(ac, controls, air, xs, atol_v, rtol, exact_moment)
+    duration = float(np.max(controls.edges_s[:, -1])) if n else 0.0
     reported = 0.0
     with np.errstate(all="ignore"):
+        stepper.restart(rows, np.arange(n))
         while rows.running.any():
             idx = np.flatnonzero(rows.running)
             stepper.advance(rows, idx, t_eval, out_y, stops, guards)
-            _check_work(rows, idx, budget, duration, name)
+            stepper.check_work(rows, idx[rows.running[idx]], duration)
             if progress is not None:
                 done = float(np.min(np.where(rows.running, rows.t, duration)))
                 if done >= reported + 0.01 * duration:
@@ -177,67 +184,62 @@ def fly_batch(ac: Aircraft, y0: NDArray, controls: BatchControls, t_eval: NDArra
             t_i, y_i = np.append(t_i[keep], stop[1]), np.vstack([y_i[keep], stop[2]])
         ts.append(t_i)
         ys.append(y_i)
-    return BatchFlown(ts, ys, stops, rows.nfev.copy())
-
-
-def _check_work(rows: _Rows, idx: NDArray, budget: int, duration: float, name: Callable[[int], str]) -> None:
-    """The single run's work bound and stiffness stop, per flight."""
-    over = idx[rows.nfev[idx] > budget]
-    if over.size:
-        i = int(over[0])
-        raise SimulationError(f"{name(i)}: work bound: more than {budget} derivative evaluations by t = "
-                              f"{rows.t[i]:.4g} s of {duration:g} s; the motion is too fast for a run this long (a "
-                              "shorter run, or check the mass and inertia)")
-    stiff = idx[rows.small[idx] >= STIFF_STEPS]
-    if stiff.size:
-        i = int(stiff[0])
-        raise SimulationError(f"{name(i)}: stiff: the step size fell below {MIN_STEP_S:g} s at t = {rows.t[i]:.6g} "
-                              f"s and stayed there for {STIFF_STEPS} steps; the model has time scales far shorter "
-                              "than an aircraft's (check the mass and inertia)")
+    return BatchFlown(ts, ys, stops, rows.nfev.copy(), stepper.failures)
 
 
 class _Stepper:
-    """One DOP853 step of every running row at once (each with its own step size)."""
+    """One DOP853 step of every running row at once (each with its own step size, time and segment)."""
 
-    def __init__(self, ac: Aircraft, controls: BatchControls, x_cm: NDArray, atol: NDArray, rtol: float,
-                 exact_moment: bool, name: Callable[[int], str]) -> None:
-        self.ac, self.controls, self.x_cm, self.atol, self.rtol = ac, controls, x_cm, atol, rtol
-        self.exact, self.name = exact_moment, name
+    def __init__(self, ac: Aircraft, controls: BatchControls, air: BatchAir | None, x_cm: NDArray, atol: NDArray,
+                 rtol: float, exact_moment: bool) -> None:
+        self.ac, self.controls, self.air, self.x_cm, self.atol, self.rtol = ac, controls, air, x_cm, atol, rtol
+        self.exact = exact_moment
+        self.failures: list[SimulationError | None] = [None] * x_cm.size
 
-    def fun(self, idx: NDArray, seg: NDArray, y: NDArray) -> NDArray:
-        """dy/dt of rows `idx` (on their segments `seg`) at states `y` (m, 6); NaN where undefined."""
-        c = self.controls
-        return state_derivative(self.ac, y, c.elevator_rad[idx, seg], c.throttle[idx, seg], self.exact,
-                                x_cm=self.x_cm[idx])
+    def fail(self, rows: _Rows, rows_failed: NDArray, message: Callable[[int], str]) -> None:
+        """Stop rows `rows_failed`, each with its :class:`SimulationError` (``message(i)``)."""
+        for i in rows_failed.tolist():
+            self.failures[i] = SimulationError(message(i))
+            rows.running[i] = False
+
+    def fun(self, idx: NDArray, seg: NDArray, t: NDArray, y: NDArray) -> NDArray:
+        """dy/dt of rows `idx` (on their segments `seg`, at their times `t`) at states `y` (m, 6); NaN if undefined."""
+        el, th = self.controls.at(idx, seg, t)
+        air = None if self.air is None else self.air.air_mass(idx, seg, self.controls.edges_s, t, y)
+        return state_derivative(self.ac, y, el, th, self.exact, x_cm=self.x_cm[idx], air_mass=air)
 
     def restart(self, rows: _Rows, idx: NDArray) -> None:
         """Start rows `idx` on their current segment: the derivative and scipy's initial step (Hairer II.4)."""
-        seg = rows.segment[idx]
-        y, t = rows.y[idx], rows.t[idx]
-        f = self.fun(idx, seg, y)
+        seg, y, t = rows.segment[idx], rows.y[idx], rows.t[idx]
+        f = self.fun(idx, seg, t, y)
         bad = ~np.isfinite(f).all(axis=1)
         if bad.any():
-            i = int(idx[np.argmax(bad)])
-            raise SimulationError(f"{self.name(i)}: the state derivative is non-finite (NaN or inf) at t = "
-                                  f"{rows.t[i]:.4g} s: numerical failure")
-        span = self.controls.edges_s[seg + 1] - t
+            self.fail(rows, idx[bad], lambda i: f"the state derivative is non-finite (NaN or inf) at t = "
+                                                f"{rows.t[i]:.4g} s ({_describe(rows.y[i])}): numerical failure")
+            good = ~bad
+            idx, seg, y, t, f = idx[good], seg[good], y[good], t[good], f[good]
+            if not idx.size:
+                return
+        span = self.controls.edges_s[idx, seg + 1] - t
         scale = self.atol + np.abs(y) * self.rtol
         d0, d1 = _rms(y / scale), _rms(f / scale)
         h0 = np.where((d0 < 1e-5) | (d1 < 1e-5), 1e-6, 0.01 * d0 / np.where(d1 > 0, d1, 1.0))
         h0 = np.minimum(h0, span)
-        f1 = self.fun(idx, seg, y + h0[:, None] * f)
+        f1 = self.fun(idx, seg, t + h0, y + h0[:, None] * f)
         d2 = _rms((f1 - f) / scale) / h0
         h1 = np.where((d1 <= 1e-15) & (d2 <= 1e-15), np.maximum(1e-6, h0 * 1e-3),
                       (0.01 / np.maximum(np.maximum(d1, d2), 1e-300)) ** (1.0 / 8.0))
         rows.f[idx] = f
         rows.h_abs[idx] = np.minimum(np.minimum(100 * h0, h1), span)
         rows.nfev[idx] += 2
+        rows.small[idx] = 0  # as the single flight, whose stiffness count starts again on each segment
+        rows.rejected[idx] = False
 
     def advance(self, rows: _Rows, idx: NDArray, t_eval: NDArray, out_y: NDArray,
                 stops: list[tuple[int, float, NDArray] | None], guards: Guards) -> None:
         """One attempt for every row in `idx`: accepted rows move on (samples, events, segment ends)."""
         seg, t, y = rows.segment[idx], rows.t[idx], rows.y[idx]
-        end = self.controls.edges_s[seg + 1]
+        end = self.controls.edges_s[idx, seg + 1]
         min_step = 10 * np.abs(np.nextafter(t, np.inf) - t)
         h_abs = np.maximum(rows.h_abs[idx], min_step)
         t_new = np.minimum(t + h_abs, end)
@@ -252,14 +254,11 @@ class _Stepper:
         rows.rejected[idx] = ~ok
         failed = ~ok & (rows.h_abs[idx] < min_step)
         if failed.any():
-            i = int(idx[np.argmax(failed)])
-            raise SimulationError(f"{self.name(i)}: the integrator failed after t = {rows.t[i]:.4g} s: the step "
-                                  "size fell below the spacing of the numbers (the derivative is not finite there, "
-                                  "or the model is stiff)")
-        if not ok.any():
-            return
-        acc = idx[ok]
-        self._accept(rows, acc, K[:, ok], y[ok], y_new[ok], t[ok], h[ok], t_eval, out_y, stops, guards)
+            self.fail(rows, idx[failed], lambda i: f"the integrator failed after t = {rows.t[i]:.4g} s: the step "
+                                                   "size fell below the spacing of the numbers (the derivative is "
+                                                   "not finite there, or the model is stiff)")
+        if ok.any():
+            self._accept(rows, idx[ok], K[:, ok], y[ok], y_new[ok], t[ok], h[ok], t_eval, out_y, stops, guards)
 
     def _try(self, idx: NDArray, seg: NDArray, t: NDArray, y: NDArray, f: NDArray,
              h: NDArray) -> tuple[NDArray, NDArray, NDArray]:
@@ -269,9 +268,9 @@ class _Stepper:
         K[0] = f
         hc = h[:, None]
         for s in range(1, _N_STAGES):
-            K[s] = self.fun(idx, seg, y + np.tensordot(_A[s], K[:s], axes=1) * hc)
+            K[s] = self.fun(idx, seg, t + _C[s] * h, y + np.tensordot(_A[s], K[:s], axes=1) * hc)
         y_new = y + hc * np.tensordot(_B, K[:_N_STAGES], axes=1)
-        K[_N_STAGES] = self.fun(idx, seg, y_new)
+        K[_N_STAGES] = self.fun(idx, seg, t + h, y_new)
         scale = self.atol + np.maximum(np.abs(y), np.abs(y_new)) * self.rtol
         e5 = np.tensordot(_E5, K[:_N_STAGES + 1], axes=1) / scale
         e3 = np.tensordot(_E3, K[:_N_STAGES + 1], axes=1) / scale
@@ -283,19 +282,22 @@ class _Stepper:
     def _accept(self, rows: _Rows, acc: NDArray, K: NDArray, y_old: NDArray, y_new: NDArray, t_old: NDArray,
                 h: NDArray, t_eval: NDArray, out_y: NDArray, stops: list[tuple[int, float, NDArray] | None],
                 guards: Guards) -> None:
+        finite = np.isfinite(y_new).all(axis=1)
+        if not finite.all():
+            self.fail(rows, acc[~finite], lambda i: f"the state became non-finite (NaN or inf) near t = "
+                                                    f"{rows.t[i]:.4g} s: numerical failure")
+            acc, K, y_old, y_new, t_old, h = acc[finite], K[:, finite], y_old[finite], y_new[finite], \
+                t_old[finite], h[finite]
+            if not acc.size:
+                return
         seg = rows.segment[acc]
-        f_new = K[_N_STAGES]
         for s in range(_N_STAGES + 1, len(_C)):
-            K[s] = self.fun(acc, seg, y_old + np.tensordot(_A[s], K[:s], axes=1) * h[:, None])
+            K[s] = self.fun(acc, seg, t_old + _C[s] * h, y_old + np.tensordot(_A[s], K[:s], axes=1) * h[:, None])
         rows.nfev[acc] += len(_C) - _N_STAGES - 1
-        F = _dense_coefficients(K, y_old, y_new, f_new, h)
+        F = _dense_coefficients(K, y_old, y_new, K[_N_STAGES], h)
         t_new = t_old + h
-        rows.t[acc], rows.y[acc], rows.f[acc] = t_new, y_new, f_new
+        rows.t[acc], rows.y[acc], rows.f[acc] = t_new, y_new, K[_N_STAGES]
         rows.small[acc] = np.where(h < MIN_STEP_S, rows.small[acc] + 1, 0)
-        if not np.isfinite(y_new).all():
-            i = int(acc[np.argmax(~np.isfinite(y_new).all(axis=1))])
-            raise SimulationError(f"{self.name(i)}: the state became non-finite (NaN or inf) near t = "
-                                  f"{rows.t[i]:.4g} s: numerical failure")
         g_new = guards(y_new)
         crossed = ((rows.g[acc] >= 0) & (g_new <= 0)).any(axis=1)
         rows.g[acc] = g_new
@@ -307,15 +309,37 @@ class _Stepper:
             t_stop[j] = t_ev
             rows.running[i] = False
         _sample(rows, acc, t_stop, F, y_old, t_old, h, t_eval, out_y)
-        last = self.controls.edges_s.size - 2
-        at_end = rows.running[acc] & (t_new >= self.controls.edges_s[seg + 1])
-        done = acc[at_end & (seg == last)]
-        rows.running[done] = False
+        edges = self.controls.edges_s
+        at_end = rows.running[acc] & (t_new >= edges[acc, seg + 1])
+        last = self.controls.segments[acc] - 1
+        rows.running[acc[at_end & (seg == last)]] = False
         move = acc[at_end & (seg < last)]
         if move.size:
             rows.segment[move] += 1
-            rows.t[move] = self.controls.edges_s[rows.segment[move]]
+            rows.t[move] = edges[move, rows.segment[move]]
             self.restart(rows, move)
+
+    def check_work(self, rows: _Rows, idx: NDArray, duration: float) -> None:
+        """The single run's work bound (:class:`aerotool.core.integration.Work`) and stiffness stop, per flight."""
+        total, budget, t = rows.nfev[idx], rows.budget[idx], rows.t[idx]
+        over = total > budget
+        need = total * duration / np.where(t > 0, t, 1.0)
+        runaway = ~over & (total >= np.minimum(PROJECT_AFTER, budget // 10)) & (t > 0) & (need > 1.5 * budget)
+        stiff = ~over & ~runaway & (rows.small[idx] >= STIFF_STEPS)
+        if over.any():
+            self.fail(rows, idx[over], lambda i: f"work bound: more than {rows.budget[i]} derivative evaluations by "
+                                                 f"t = {rows.t[i]:.4g} s of {duration:g} s; the motion is too fast "
+                                                 "for a run this long (a shorter run, or check the mass and inertia)")
+        if runaway.any():
+            self.fail(rows, idx[runaway], lambda i: f"work bound: {rows.nfev[i]} derivative evaluations took the run "
+                                                    f"only to t = {rows.t[i]:.4g} s; all {duration:g} s would need "
+                                                    f"about {rows.nfev[i] * duration / rows.t[i]:.2g}, more than "
+                                                    f"{rows.budget[i]} (a shorter run, or check the mass and inertia)")
+        if stiff.any():
+            self.fail(rows, idx[stiff], lambda i: f"stiff: the step size fell below {MIN_STEP_S:g} s at t = "
+                                                  f"{rows.t[i]:.6g} s and stayed there for {STIFF_STEPS} steps; the "
+                                                  "model has time scales far shorter than an aircraft's (check the "
+                                                  "mass and inertia)")
 
 
 def _rms(v: NDArray) -> NDArray:
@@ -376,6 +400,7 @@ def _locate(guards: Guards, F: NDArray, y_old: NDArray, t_old: float, h: float) 
 
     g0, g1 = guards(y_old[None, :])[0], guards(state(t_old + h))[0]
     best: tuple[float, int] | None = None
+
     def guard(k: int) -> Callable[[float], float]:
         return lambda s: float(guards(state(s))[0, k])
 
@@ -386,26 +411,6 @@ def _locate(guards: Guards, F: NDArray, y_old: NDArray, t_old: float, h: float) 
     if best is None:  # the interpolant at the step's end did not cross (rounding): the end is the event
         best = (t_old + h, int(np.argmin(g1)))
     return best[1], best[0], state(best[0])[0]
-
-
-def batch_guards(V_min_ft_s: float, alpha_max_rad: float, ceiling_ft: float | None) -> Guards:
-    """The free flight's stops as array guards: h = 0, V = V_min, |alpha| = alpha_max (and the ISA ceiling)."""
-    def guards(y: NDArray) -> NDArray:
-        cols = [y[:, 5], y[:, 0] - V_min_ft_s, alpha_max_rad - np.abs(y[:, 1])]
-        if ceiling_ft is not None:
-            cols.append(ceiling_ft - y[:, 5])
-        return np.stack(cols, axis=1)
-
-    return guards
-
-
-def controls_on_segments(edges_s: Sequence[float], laws: Sequence[Sequence[tuple[float, float]]]) -> BatchControls:
-    """:class:`BatchControls` from per-flight lists of (elevator, throttle) per segment."""
-    el = np.array([[c[0] for c in flight] for flight in laws], dtype=float)
-    th = np.array([[c[1] for c in flight] for flight in laws], dtype=float)
-    return BatchControls(np.asarray(edges_s, dtype=float), el, th)
-
-
 
 
 # --------------------------------------------------------------------------- the public entry
@@ -420,20 +425,25 @@ def simulate_batch(
     exact_moment: bool = False,
     progress: Progress | None = None,
     max_evaluations: int = MAX_EVALUATIONS,
-) -> tuple[Trajectory | NoSolutionError, ...]:
+    wind: Wind | None = None,
+) -> tuple[Trajectory | AerotoolError, ...]:
     """Fly many free flights of one aircraft together (4.16 with 4.15), one array integration.
 
     Flight ``i`` starts from ``starts[i]`` with ``inputs[i]`` at mass centre ``x_cm[i]``
-    (fractions of cbar; default the aircraft's) and is exactly what
+    (fractions of cbar; default the aircraft's) through `wind`, and is what
     :func:`aerotool.core.simulate.simulate` gives for it, to the integration's accuracy
-    (each flight takes its own steps; see the module notes). The trims of all
-    :class:`TrimStart` flights are solved together (:func:`aerotool.core.trim.trim_many`).
+    (each flight takes its own steps and restarts where the single flight restarts; see
+    the module notes). The trims of all :class:`TrimStart` flights are solved together
+    (:func:`aerotool.core.trim.trim_many`).
 
     Parameters
     ----------
     inputs : sequence of ControlInputs, optional
-        Per flight (step, pulse and doublet signals; a schedule is for single flights);
-        None: no inputs.
+        Per flight (signals and schedules); None: no inputs.
+    wind : Wind, optional
+        The air mass every flight flies through, made into each flight's field at its
+        starting height and airspeed as a single run does. Turbulence without a seed gets
+        one drawn here, the same for every flight (each flight's trajectory reports it).
     duration_s, dt_s, exact_moment, progress, max_evaluations
         As :func:`~aerotool.core.simulate.simulate`; the work bound is per flight and
         `progress` reports the time reached by the slowest flight.
@@ -441,50 +451,100 @@ def simulate_batch(
     Returns
     -------
     tuple
-        Per flight its :class:`Trajectory`, or the :class:`NoSolutionError` of its trim
-        (that flight is not flown; the others are).
+        Per flight its :class:`Trajectory`, or the error that kept it from one: the
+        :class:`NoSolutionError` of its trim, the :class:`InputError` of a starting state
+        outside the model, the :class:`SimulationError` of a failed integration. The others
+        are flown either way.
 
     Raises
     ------
     ParameterError
-        Mismatched lengths, a schedule, or bad times.
-    InputError
-        A starting state outside the model.
-    SimulationError
-        A flight's integration failed (the message names the flight).
+        Mismatched lengths or bad times.
     """
     n = len(starts)
     flights_inputs = list(inputs) if inputs is not None else [ControlInputs()] * n
     xs = np.full(n, ac.x_cm) if x_cm is None else np.broadcast_to(np.asarray(x_cm, dtype=float), (n,)).copy()
     if len(flights_inputs) != n:
         raise ParameterError("inputs", f"expected one ControlInputs per flight ({n}), got {len(flights_inputs)}")
-    if any(i.schedule is not None for i in flights_inputs):
-        raise ParameterError("schedule", "a schedule is flown one flight at a time, not in a batch")
     t_eval = sample_times(duration_s, dt_s)
     aircraft = [ac.with_cm(float(x), None) for x in xs]
-    trims = _trims(ac, starts, xs, exact_moment)
-    flown = [i for i in range(n) if not isinstance(trims[i], NoSolutionError)]
-    begin = [_begin(aircraft[i], starts[i], trims[i], flights_inputs[i]) for i in flown]  # type: ignore[arg-type]
-    edges = [0.0, *sorted(set().union(*(f.inputs.breakpoints(duration_s) for f in begin))), duration_s]
-    laws = [[f.inputs.segment(a, b, f.elevator0_rad, f.throttle0)(0.5 * (a + b)) for a, b in itertools.pairwise(edges)]
-            for f in begin]
-    kinds, guards = _guards(ac)
-    result = fly_batch(ac, np.array([f.y0 for f in begin]).reshape(-1, 6), controls_on_segments(edges, laws),
-                       t_eval, ATOL, RTOL, guards, exact_moment, xs[flown], max_evaluations, progress,
-                       name=lambda j: f"flight {flown[j] + 1}")
-    out: list[Trajectory | NoSolutionError] = list(trims)  # type: ignore[arg-type]
-    table = alpha_range(ac.aero)
-    for j, i in enumerate(flown):
-        stop = result.stop[j]
-        events = () if stop is None else (make_event(kinds[stop[0]], stop[1], stop[2], table),)
-        state = result.state[j]
-        if events:
-            state[-1] = events[0].state
-        out[i] = _trajectory(aircraft[i], begin[j], exact_moment, (duration_s, dt_s), result.t_s[j], state, events,
-                             int(result.evaluations[j]))
+    out: list[Any] = _begun(aircraft, starts, flights_inputs, _trims(ac, starts, xs, exact_moment))
+    flown = [i for i, f in enumerate(out) if isinstance(f, _Flight)]
+    if flown:
+        flights = _Batch(ac, [aircraft[i] for i in flown], [out[i] for i in flown], xs[flown], exact_moment,
+                         (duration_s, dt_s), None if wind is None else wind.seeded())
+        for i, result in zip(flown, flights.fly(t_eval, progress, max_evaluations), strict=True):
+            out[i] = result
     if progress is not None:
         progress(duration_s, duration_s)
     return tuple(out)
+
+
+@dataclass(frozen=True, eq=False)
+class _Batch:
+    """The flights of a batch that start (trimmed, starting state checked), ready to fly together."""
+
+    ac: Aircraft
+    aircraft: list[Aircraft]
+    flights: list[_Flight]
+    x_cm: NDArray
+    exact_moment: bool
+    times: tuple[float, float]
+    wind: Wind | None
+
+    def fields(self) -> list[WindField | None]:
+        """Each flight's wind field, as its single run makes it (one per starting height and airspeed)."""
+        if self.wind is None or self.wind.still:
+            return [None] * len(self.flights)
+        made: dict[tuple[float, float], WindField] = {}
+        for f in self.flights:
+            key = (float(f.y0[5]), float(f.y0[0]))
+            if key not in made:
+                made[key] = self.wind.field(key[0], key[1], self.times[0])
+        return [made[(float(f.y0[5]), float(f.y0[0]))] for f in self.flights]
+
+    def fly(self, t_eval: NDArray, progress: Progress | None,
+            max_evaluations: int) -> list[Trajectory | SimulationError]:
+        """Integrate them as one array; each flight's trajectory, or its integration's failure."""
+        duration_s = self.times[0]
+        fields = self.fields()
+        edges = [segment_edges(f.inputs, field, duration_s) for f, field in zip(self.flights, fields, strict=True)]
+        controls = batch_controls([(f.inputs, f.elevator0_rad, f.throttle0) for f in self.flights], edges)
+        air = BatchAir.of([f for f in fields if f is not None]) if fields[0] is not None else None
+        budgets = np.array([max_evaluations + _restart_allowance(field, duration_s) for field in fields])
+        kinds, guards = _guards(self.ac)
+        result = fly_batch(self.ac, np.array([f.y0 for f in self.flights]), controls, t_eval, ATOL, RTOL, guards,
+                           self.exact_moment, self.x_cm, budgets, progress, air)
+        table = alpha_range(self.ac.aero)
+        out: list[Trajectory | SimulationError] = []
+        for j, flight in enumerate(self.flights):
+            failure = result.failures[j]
+            if failure is not None:
+                out.append(failure)
+                continue
+            stop = result.stop[j]
+            events = () if stop is None else (make_event(kinds[stop[0]], stop[1], stop[2], table),)
+            state = result.state[j]
+            if events:
+                state[-1] = events[0].state
+            out.append(_trajectory(self.aircraft[j], flight, self.exact_moment, self.times, result.t_s[j], state,
+                                   events, int(result.evaluations[j]), fields[j]))
+        return out
+
+
+def _begun(aircraft: Sequence[Aircraft], starts: Sequence[TrimStart | StateStart], inputs: Sequence[ControlInputs],
+           trims: Sequence[TrimResult | NoSolutionError | None]) -> list[_Flight | AerotoolError]:
+    """Each flight's start (:func:`_begin`), or why it has none: no trim, or a starting state outside the model."""
+    out: list[_Flight | AerotoolError] = []
+    for ac, start, signals, trim_result in zip(aircraft, starts, inputs, trims, strict=True):
+        if isinstance(trim_result, NoSolutionError):
+            out.append(trim_result)
+            continue
+        try:
+            out.append(_begin(ac, start, trim_result, signals))
+        except InputError as exc:
+            out.append(exc)
+    return out
 
 
 def _begin(ac: Aircraft, start: TrimStart | StateStart, trim_result: TrimResult | None,

@@ -260,7 +260,8 @@ class TurbulenceSeries:
         return _ScalarHermite(self.u_ft_s, self.w_ft_s, self.step_s)
 
 
-def _slopes(y: NDArray, dt: float) -> NDArray:
+def hermite_slopes(y: NDArray, dt: float) -> NDArray:
+    """The interpolant's slopes at the samples `y` (spacing `dt`): central differences, one-sided at the ends."""
     m = np.empty_like(y)
     m[1:-1] = (y[2:] - y[:-2]) / (2.0 * dt)
     m[0] = (y[1] - y[0]) / dt
@@ -270,7 +271,7 @@ def _slopes(y: NDArray, dt: float) -> NDArray:
 
 def _hermite(y: NDArray, dt: float, t: NDArray) -> tuple[NDArray, NDArray]:
     """The C1 cubic Hermite interpolant with central-difference slopes, and its derivative."""
-    m = _slopes(y, dt)
+    m = hermite_slopes(y, dt)
     x = np.clip(t / dt, 0.0, y.size - 1.0)
     k = np.minimum(np.floor(x).astype(int), y.size - 2)
     s = x - k
@@ -286,7 +287,7 @@ class _ScalarHermite:
 
     def __init__(self, u: NDArray, w: NDArray, dt: float) -> None:
         self.u, self.w = u.tolist(), w.tolist()
-        self.mu, self.mw = _slopes(u, dt).tolist(), _slopes(w, dt).tolist()
+        self.mu, self.mw = hermite_slopes(u, dt).tolist(), hermite_slopes(w, dt).tolist()
         self.dt = dt
         self.last = len(self.u) - 2
 

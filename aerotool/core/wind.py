@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Literal
 
@@ -139,6 +139,18 @@ class Wind:
         """No wind at all: the run is the still-air one."""
         return (self.headwind_ft_s == 0 and self.up_ft_s == 0 and self.shear_1_s == 0 and not self.gusts
                 and self.turbulence is None)
+
+    def seeded(self) -> Wind:
+        """This wind with its turbulence's seed fixed (one drawn if it has none), so that every run meets one field.
+
+        Flights that should fly the same turbulence (a batch) take the wind seeded once.
+        """
+        t = self.turbulence
+        if t is None or t.seed is not None:
+            return self
+        import secrets
+
+        return replace(self, turbulence=replace(t, seed=secrets.randbelow(2**31)))
 
     def field(self, h0_ft: float, V0_ft_s: float, duration_s: float) -> WindField:
         """The wind of one run starting at height `h0_ft` and airspeed `V0_ft_s` (turbulence realized)."""

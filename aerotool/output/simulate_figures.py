@@ -13,9 +13,10 @@ import numpy as np
 
 from aerotool.core.constants import DEG_PER_RAD
 from aerotool.core.trajectory import PivotRun, Trajectory
+from aerotool.output import units
 from aerotool.output.figures import figure_bytes, new_figure, style_axes
 from aerotool.output.records import x_label
-from aerotool.output.simulate_view import air_text, condition_text, input_texts
+from aerotool.output.simulate_view import air_text, condition_text, input_texts, key_value, speed_text
 
 SHEET_NAME = "time_histories.png"
 TRAJECTORY_NAME = "trajectory.png"
@@ -55,7 +56,7 @@ def _titles(tr: Trajectory) -> str:
         text += "\ninputs: " + "; ".join(inputs)
     stop = tr.stopped
     if stop is not None:
-        text += f"\n{stop.message}"
+        text += f"\n{units.words(stop.message)}"
     return text
 
 
@@ -75,19 +76,20 @@ def flight_figures(tr: Trajectory) -> dict[str, bytes]:
 def _panels(tr: Trajectory) -> list[tuple[str, Any, str]]:
     deg = DEG_PER_RAD
     air = " (air-relative)" if tr.wind is not None else ""
+    speed, length = units.unit("speed"), units.unit("length")
     panels: list[tuple[str, Any, str]] = [
-        ("airspeed V" + air, tr.V_ft_s, "V [ft/s]"),
+        ("airspeed V" + air, units.value(tr.V_ft_s, "speed"), f"V [{speed}]"),
         ("angle of attack alpha" + air, tr.alpha_rad * deg, "alpha [deg]"),
         ("flight-path angle gamma" + air, tr.gamma_rad * deg, "gamma [deg]"),
         ("pitch angle theta", tr.theta_rad * deg, "theta [deg]"),
         ("pitch rate q", tr.q_rad_s * deg, "q [deg/s]"),
-        ("height h", tr.h_ft, "h [ft]"),
+        ("height h", units.value(tr.h_ft, "length"), f"h [{length}]"),
     ]
     if np.ptp(tr.elevator_rad) > 0:
         panels.append(("elevator (+ trailing edge down)", tr.elevator_rad * deg, "elevator [deg]"))
     if np.ptp(tr.throttle) > 0:
-        unit = "hp" if tr.throttle_unit == "hp" else "0..1"
-        panels.append(("throttle", tr.throttle, f"throttle [{unit}]"))
+        panels.append(("throttle", units.throttle(tr.throttle, tr.throttle_unit),
+                       f"throttle [{units.throttle_unit(tr.throttle_unit)}]"))
     return panels
 
 
@@ -135,15 +137,16 @@ def _gusts(tr: Trajectory) -> Any:
     """The air the aircraft met and what it did to it: wind, gusts, nz, airspeed and ground speed."""
     fig, axes = new_figure(2, 2, (14, 8.5), sharex=True, squeeze=False)
     t = tr.t_s
+    speed = units.unit("speed")
     ax = axes[0, 0]
-    ax.plot(t, tr.headwind_ft_s, color="C0", lw=1.2, label="headwind H (+ against the flight)")
-    ax.plot(t, tr.up_ft_s, color="C1", lw=1.2, label="updraft W_up (+ up)")
-    style_axes(ax, "total wind at the aircraft (earth axes)", "time t [s]", "wind [ft/s]")
+    ax.plot(t, units.value(tr.headwind_ft_s, "speed"), color="C0", lw=1.2, label="headwind H (+ against the flight)")
+    ax.plot(t, units.value(tr.up_ft_s, "speed"), color="C1", lw=1.2, label="updraft W_up (+ up)")
+    style_axes(ax, "total wind at the aircraft (earth axes)", "time t [s]", f"wind [{speed}]")
     ax.legend(fontsize=9, loc="best")
     ax = axes[0, 1]
-    ax.plot(t, tr.u_gust_ft_s, color="C0", lw=1.2, label="u gust (headwind +)")
-    ax.plot(t, tr.w_gust_ft_s, color="C1", lw=1.2, label="w gust (up +)")
-    style_axes(ax, "gusts and turbulence (the time-varying part)", "time t [s]", "gust [ft/s]")
+    ax.plot(t, units.value(tr.u_gust_ft_s, "speed"), color="C0", lw=1.2, label="u gust (headwind +)")
+    ax.plot(t, units.value(tr.w_gust_ft_s, "speed"), color="C1", lw=1.2, label="w gust (up +)")
+    style_axes(ax, "gusts and turbulence (the time-varying part)", "time t [s]", f"gust [{speed}]")
     ax.legend(fontsize=9, loc="best")
     ax = axes[1, 0]
     nz = np.asarray(tr.nz, dtype=float)
@@ -154,9 +157,9 @@ def _gusts(tr: Trajectory) -> Any:
     _flat_limits(ax, nz)
     ax.legend(fontsize=9, loc="best")
     ax = axes[1, 1]
-    ax.plot(t, tr.V_ft_s, color="C0", lw=1.2, label="airspeed V (air-relative)")
-    ax.plot(t, tr.V_ground_ft_s, color="C3", lw=1.2, label="ground speed")
-    style_axes(ax, "airspeed and ground speed", "time t [s]", "speed [ft/s]")
+    ax.plot(t, units.value(tr.V_ft_s, "speed"), color="C0", lw=1.2, label="airspeed V (air-relative)")
+    ax.plot(t, units.value(tr.V_ground_ft_s, "speed"), color="C3", lw=1.2, label="ground speed")
+    style_axes(ax, "airspeed and ground speed", "time t [s]", f"speed [{speed}]")
     ax.legend(fontsize=9, loc="best")
     for a in axes.ravel():
         a.xaxis.set_tick_params(labelbottom=True)
@@ -170,13 +173,14 @@ def _gusts(tr: Trajectory) -> Any:
 def _trajectory(tr: Trajectory) -> Any:
     stop = tr.stopped
     fig, ax = new_figure(1, 1, (11, 5.5))
-    ax.plot(tr.p_ft, tr.h_ft, color="C0", lw=1.6, label="flight path")
-    ax.plot(tr.p_ft[0], tr.h_ft[0], "o", color="C2", label=f"start (t = 0, h = {tr.h_ft[0]:.0f} ft)")
+    p, h, length = units.value(tr.p_ft, "length"), units.value(tr.h_ft, "length"), units.unit("length")
+    ax.plot(p, h, color="C0", lw=1.6, label="flight path")
+    ax.plot(p[0], h[0], "o", color="C2", label=f"start (t = 0, h = {h[0]:.0f} {length})")
     end_label = (f"{stop.kind} at t = {stop.t_s:.4g} s" if stop is not None else f"end (t = {tr.t_s[-1]:.4g} s)")
-    ax.plot(tr.p_ft[-1], tr.h_ft[-1], "s" if stop is None else "X", color="C3", ms=8,
-            label=f"{end_label}, h = {tr.h_ft[-1]:.0f} ft")
-    style_axes(ax, "trajectory: height h vs range p (4.15)", "range p [ft]", "height h [ft]")
-    _flat_limits(ax, tr.h_ft)
+    ax.plot(p[-1], h[-1], "s" if stop is None else "X", color="C3", ms=8,
+            label=f"{end_label}, h = {h[-1]:.0f} {length}")
+    style_axes(ax, "trajectory: height h vs range p (4.15)", f"range p [{length}]", f"height h [{length}]")
+    _flat_limits(ax, h)
     ax.legend(fontsize=9, loc="best")
     fig.suptitle(_titles(tr), fontsize=12)
     return fig
@@ -233,14 +237,20 @@ def pivot_figure(r: PivotRun, fmt: str = "png") -> bytes:
         _pivot_limits(ax, r.alpha_rad[stable])
         ax.set_xlim(0.0, r.duration_s)
         ax.legend(fontsize=9, loc="best")
-    fig.suptitle(f"{r.aircraft} pivoted about O (3.36): V = {r.V_ft_s:.4g} ft/s, CM_alphadot = {r.CM_alphadot:.4g} "
-                 f"/rad, J = {r.J_slug_ft2:.3g} slug*ft^2, alpha0 = {r.alpha0_rad * DEG_PER_RAD:.3g} deg\n"
-                 f"x = pivot position x_cm, fraction of cbar, + forward of R; aerodynamic centre x_ac = {r.x_ac:.4f} "
+    fig.suptitle(f"{r.aircraft} pivoted about O (3.36): V = {speed_text(r.V_ft_s)}, CM_alphadot = "
+                 f"{r.CM_alphadot:.4g} /rad, J = {units.value(r.J_slug_ft2, 'inertia'):.3g} {units.unit('inertia')}, "
+                 f"alpha0 = {r.alpha0_rad * DEG_PER_RAD:.3g} deg\n"
+                 + f"x = pivot position x_cm, fraction of cbar, + forward of R; aerodynamic centre x_ac = {r.x_ac:.4f} "
                  "cbar", fontsize=12)
     if r.events:
         note = "X: " + ALPHA_STOPS_NOTE.replace("free flight", "a free flight (simulate without --pivot)")
         fig.supxlabel(_wrap(note, 150), fontsize=8.5)
     return figure_bytes(fig, fmt)
+
+
+def _legend(values: dict[str, float]) -> str:
+    """A flight's legend entry: ``x_cm = 0.05, V_ft_s = 150`` (SI keys and values in SI units)."""
+    return ", ".join("{} = {:.4g}".format(*key_value(k, v)) for k, v in values.items())
 
 
 def _pivot_label(r: PivotRun, i: int, x: float) -> str:
@@ -262,41 +272,44 @@ def _pivot_limits(ax: Any, alpha_rad: Any) -> None:
 
 
 def batch_figure(aircraft: str, flights: list[tuple[dict[str, float], Any]], keys: tuple[str, ...],
-                 fmt: str = "png") -> bytes:
-    """``--png DIR`` of a batch: alpha, q, theta, V and h against t for every flight, overlaid.
+                 headers: tuple[str, ...] = (), fmt: str = "png") -> bytes:
+    """``--png DIR`` of a batch: alpha, q, theta, V and h against t for every flight, overlaid (in the units shown).
 
     Coloured by the first swept value (a colour bar when there are more than 8 flights, a
     legend naming each otherwise); a flight stopped by an event ends with a cross.
+    `headers` are the swept keys' table headers (the colour bar's label).
     """
     from aerotool.output.figures import pyplot
 
     flown = [(v, tr) for v, tr in flights if isinstance(tr, Trajectory)]
     fig, axes = new_figure(5, 1, (9.0, 12.0), sharex=True)
     key = keys[0] if keys else ""
-    values = np.array([v.get(key, 0.0) for v, _ in flown])
+    values = np.array([key_value(key, v.get(key, 0.0))[1] for v, _ in flown])
     lo, hi = (float(values.min()), float(values.max())) if values.size else (0.0, 1.0)
     norm = pyplot().Normalize(lo, hi if hi > lo else lo + 1.0)
     cmap = pyplot().get_cmap("viridis")
     panels = [("alpha [deg]", lambda tr: tr.alpha_rad * DEG_PER_RAD), ("pitch rate q [deg/s]",
               lambda tr: tr.q_rad_s * DEG_PER_RAD), ("pitch theta [deg]", lambda tr: tr.theta_rad * DEG_PER_RAD),
-              ("airspeed V [ft/s]", lambda tr: tr.V_ft_s), ("height h [ft]", lambda tr: tr.h_ft)]
+              (f"airspeed V [{units.unit('speed')}]", lambda tr: units.value(tr.V_ft_s, "speed")),
+              (f"height h [{units.unit('length')}]", lambda tr: units.value(tr.h_ft, "length"))]
     many = len(flown) > 8
     for ax, (label, pick) in zip(axes, panels, strict=True):
-        for v, tr in flown:
-            colour = cmap(norm(v.get(key, 0.0)))
-            name = ", ".join(f"{k} = {val:.4g}" for k, val in v.items())
+        for (v, tr), colour_value in zip(flown, values, strict=True):
+            colour = cmap(norm(colour_value))
             y = pick(tr)
-            ax.plot(tr.t_s, y, color=colour, lw=0.8, label=None if many else name)
+            ax.plot(tr.t_s, y, color=colour, lw=0.8, label=None if many else _legend(v))
             if tr.stopped is not None:
                 ax.plot(tr.t_s[-1], y[-1], "x", color=colour, ms=6)
         style_axes(ax, "", "", label)
     axes[-1].set_xlabel("time t [s]")
     stopped = sum(1 for _, tr in flown if tr.stopped is not None)
+    missing = len(flights) - len(flown)
     axes[0].set_title(f"{aircraft}: {len(flown)} flights, every combination of the swept values"
-                      f"{f'; {stopped} stopped early (x)' if stopped else ''}", fontsize=10)
+                      f"{f'; {stopped} stopped early (x)' if stopped else ''}"
+                      f"{f'; {missing} not flown (no trim or failed)' if missing else ''}", fontsize=10)
     if many:
         bar = fig.colorbar(pyplot().cm.ScalarMappable(norm=norm, cmap=cmap), ax=list(axes), shrink=0.6, pad=0.01)
-        bar.set_label(key)
+        bar.set_label(headers[0].replace("\n", " ") if headers else key_value(key, 0.0)[0])
     else:
         axes[0].legend(fontsize=7, loc="best")
     return figure_bytes(fig, fmt)

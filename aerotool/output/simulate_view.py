@@ -13,8 +13,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from aerotool.core.constants import DEG_PER_RAD
+from aerotool.core.errors import InputError, NoSolutionError, SimulationError
 from aerotool.core.inputs import Signal
 from aerotool.core.trajectory import Event, PivotRun, Trajectory
+from aerotool.output import units
 from aerotool.output.records import x_label
 from aerotool.output.tables import fmt, print_tables, table
 from aerotool.output.trim_view import trim_record
@@ -26,25 +28,47 @@ FLIGHT_COLUMNS = ("t_s", "V_ft_s", "alpha_deg", "theta_deg", "q_deg_s", "gamma_d
 WIND_COLUMNS = ("V_ground_ft_s", "headwind_ft_s", "updraft_ft_s", "u_gust_ft_s", "w_gust_ft_s", "nz_g")
 """Added after :data:`FLIGHT_COLUMNS` when the air moves (--wind, --wind-shear, --gust, --gust-u, --turbulence)."""
 
-_LABELS = {
-    "V_ft_s": "airspeed V [ft/s]",
-    "alpha_deg": "alpha [deg]",
-    "theta_deg": "pitch theta [deg]",
-    "q_deg_s": "pitch rate q [deg/s]",
-    "gamma_deg": "path angle gamma [deg]",
-    "p_ft": "range p [ft]",
-    "h_ft": "height h [ft]",
-    "elevator_deg": "elevator [deg]",
-    "thrust_lb": "thrust T [lb]",
-    "CL": "CL (dynamic)",
-    "CD": "CD",
-    "V_ground_ft_s": "ground speed [ft/s]",
-    "headwind_ft_s": "headwind (total) [ft/s]",
-    "updraft_ft_s": "updraft (total) [ft/s]",
-    "u_gust_ft_s": "gust u, headwind + [ft/s]",
-    "w_gust_ft_s": "gust w, up + [ft/s]",
-    "nz_g": "load factor nz [g]",
+_LABELS: dict[str, tuple[str, str]] = {
+    "V_ft_s": ("airspeed V", "speed"),
+    "alpha_deg": ("alpha", "deg"),
+    "theta_deg": ("pitch theta", "deg"),
+    "q_deg_s": ("pitch rate q", "deg/s"),
+    "gamma_deg": ("path angle gamma", "deg"),
+    "p_ft": ("range p", "length"),
+    "h_ft": ("height h", "length"),
+    "elevator_deg": ("elevator", "deg"),
+    "throttle": ("throttle", "throttle"),
+    "thrust_lb": ("thrust T", "force"),
+    "CL": ("CL (dynamic)", ""),
+    "CD": ("CD", ""),
+    "V_ground_ft_s": ("ground speed", "speed"),
+    "headwind_ft_s": ("headwind (total)", "speed"),
+    "updraft_ft_s": ("updraft (total)", "speed"),
+    "u_gust_ft_s": ("gust u, headwind +", "speed"),
+    "w_gust_ft_s": ("gust w, up +", "speed"),
+    "nz_g": ("load factor nz", "g"),
 }
+"""Per CSV column: its name in a table and its quantity (:data:`aerotool.output.units.UNITS`) or literal unit."""
+
+
+def column_label(key: str, throttle_unit: str) -> str:
+    """A column's name with its unit as shown: ``airspeed V [m/s]`` in SI units, ``throttle [hp]``."""
+    name, unit = _LABELS[key]
+    return f"{name} [{_unit_text(unit, throttle_unit)}]" if unit else name
+
+
+def _unit_text(unit: str, throttle_unit: str) -> str:
+    if unit == "throttle":
+        return units.throttle_unit(throttle_unit)
+    return units.unit(unit) if unit in units.UNITS else unit  # type: ignore[arg-type]
+
+
+def shown(key: str, values: Any, throttle_unit: str) -> Any:
+    """A column's values (internal units, angles already in deg) in the units shown."""
+    unit = _LABELS[key][1]
+    if unit == "throttle":
+        return units.throttle(values, throttle_unit)
+    return units.value(values, unit) if unit in units.UNITS else values  # type: ignore[arg-type]
 
 
 def flight_columns(tr: Trajectory) -> tuple[list[str], list[NDArray]]:
@@ -102,19 +126,22 @@ def _state_record(state: tuple[float, ...]) -> dict[str, float]:
 
 
 def throttle_text(value: float, unit: str) -> str:
-    """A throttle value with its unit: ``100 hp`` or ``0.3``."""
-    return f"{value:.4g} hp" if unit == "hp" else f"{value:.4g}"
+    """A throttle value with its unit: ``100 hp`` or ``0.3`` (``74.6 kW`` in SI units)."""
+    return units.words(f"{value:.4g} hp") if unit == "hp" else f"{value:.4g}"
 
 
 def signal_text(control: str, s: Signal, throttle_unit: str) -> str:
-    """Plain words for one input, e.g. ``elevator doublet ±1 deg at 2 s, 1 s each half``."""
+    """Plain words for one input, e.g. ``elevator doublet ±1 deg at 2 s, 1 s each half`` (throttle in kW in SI)."""
     amp = f"{s.amplitude * DEG_PER_RAD:+.4g} deg" if control == "elevator" else (
-        f"{s.amplitude:+.4g} hp" if throttle_unit == "hp" else f"{s.amplitude:+.4g}")
+        f"{units.throttle(s.amplitude, throttle_unit):+.4g} {units.throttle_unit(throttle_unit)}"
+        if throttle_unit == "hp" else f"{s.amplitude:+.4g}")
     if s.kind == "step":
-        return f"{control} step {amp} at {s.start_s:g} s"
-    if s.kind == "pulse":
-        return f"{control} pulse {amp} at {s.start_s:g} s for {s.width_s:g} s"
-    return f"{control} doublet {amp} then opposite, at {s.start_s:g} s, {s.width_s:g} s each half"
+        text = f"{control} step {amp} at {s.start_s:g} s"
+    elif s.kind == "pulse":
+        text = f"{control} pulse {amp} at {s.start_s:g} s for {s.width_s:g} s"
+    else:
+        text = f"{control} doublet {amp} then opposite, at {s.start_s:g} s, {s.width_s:g} s each half"
+    return units.words(text)
 
 
 def input_texts(tr: Trajectory) -> list[str]:
@@ -130,14 +157,14 @@ def input_texts(tr: Trajectory) -> list[str]:
 
 
 def condition_text(tr: Trajectory) -> str:
-    """Where the run starts, in words: ``level flight trim at throttle 100 hp`` or the state."""
+    """Where the run starts, in words: ``level flight trim at throttle 100 hp`` or the state (in the units shown)."""
     if tr.trim is not None:
         fixed = tr.trim.spec.fixed
         parts = []
         for name in ("V", "gamma", "elevator", "throttle"):
             if name in fixed:
                 v = fixed[name]
-                parts.append({"V": f"V {v:.4g} ft/s", "gamma": f"gamma {v * DEG_PER_RAD:.4g} deg",
+                parts.append({"V": f"V {speed_text(v)}", "gamma": f"gamma {v * DEG_PER_RAD:.4g} deg",
                               "elevator": f"elevator {v * DEG_PER_RAD:.4g} deg",
                               "throttle": f"throttle {throttle_text(v, tr.throttle_unit)}"}[name])
         text = f"{tr.trim.kind} trim ({', '.join(parts)})"
@@ -145,8 +172,14 @@ def condition_text(tr: Trajectory) -> str:
             text += " + perturbation"
         return text
     y, deg = tr.initial_state, DEG_PER_RAD
-    return (f"V = {y[0]:.4g} ft/s, alpha = {y[1] * deg:.4g} deg, theta = {y[2] * deg:.4g} deg, h = {y[5]:.5g} ft "
+    h = f"{units.value(float(y[5]), 'length'):.5g} {units.unit('length')}"
+    return (f"V = {speed_text(float(y[0]))}, alpha = {y[1] * deg:.4g} deg, theta = {y[2] * deg:.4g} deg, h = {h} "
             f"(elevator {tr.elevator0_rad * deg:.4g} deg, throttle {throttle_text(tr.throttle0, tr.throttle_unit)})")
+
+
+def speed_text(V_ft_s: float) -> str:
+    """A speed with its unit, in the units shown: ``150 ft/s`` or ``45.72 m/s``."""
+    return f"{units.value(V_ft_s, 'speed'):.4g} {units.unit('speed')}"
 
 
 def _perturbation(tr: Trajectory) -> dict[str, float]:
@@ -176,8 +209,8 @@ def _inputs_record(tr: Trajectory) -> list[dict[str, Any]]:
             rec: dict[str, Any] = {"control": control, "kind": s.kind}
             if control == "elevator":
                 rec["amplitude_deg"] = s.amplitude * DEG_PER_RAD
-            else:
-                rec["amplitude"] = s.amplitude
+            else:  # in the throttle's unit, named by the record's throttle_unit (kW in SI units)
+                rec["amplitude"] = units.throttle(s.amplitude, tr.throttle_unit)
             rec["start_s"] = s.start_s
             if s.kind != "step":
                 rec["width_s"] = s.width_s
@@ -227,18 +260,17 @@ def flight_record(tr: Trajectory) -> dict[str, Any]:
 
 
 def flight_tables(tr: Trajectory) -> None:
-    """Initial and final state, min and max of every quantity, inputs and events."""
+    """Initial and final state, min and max of every quantity, inputs and events (in the units shown)."""
     header, cols = flight_columns(tr)
-    unit = "hp" if tr.throttle_unit == "hp" else "0..1"
-    labels = dict(_LABELS, throttle=f"throttle [{unit}]")
     digits = {"V_ft_s": 5, "p_ft": 5, "h_ft": 5, "thrust_lb": 5}
     rows = []
     for k, c in zip(header, cols, strict=True):
         if k == "t_s":
             continue
         d = digits.get(k, 4)
-        rows.append([labels[k], fmt(float(c[0]), d), fmt(float(c[-1]), d), fmt(float(np.min(c)), d),
-                     fmt(float(np.max(c)), d)])
+        v = np.asarray(shown(k, c, tr.throttle_unit), dtype=float)
+        rows.append([column_label(k, tr.throttle_unit), fmt(float(v[0]), d), fmt(float(v[-1]), d),
+                     fmt(float(np.min(v)), d), fmt(float(np.max(v)), d)])
     stop = tr.stopped
     end = "completed" if stop is None else f"stopped: {stop.kind}"
     moment = "exact" if tr.exact_moment else "approximate"
@@ -252,7 +284,7 @@ def flight_tables(tr: Trajectory) -> None:
     texts = input_texts(tr)
     if texts:
         out.append(_left(table("control inputs", ["input"], [[t] for t in texts]), 0))
-    rows = [[e.kind, fmt(e.t_s, 6), e.message] for e in tr.events] or [
+    rows = [[e.kind, fmt(e.t_s, 6), units.words(e.message)] for e in tr.events] or [
         ["none", "—", f"no ground contact in 0 .. {tr.duration_s:g} s; the state stayed in the model"]]
     out.append(_left(table("events", ["event", "t [s]", "what happened"], rows), 0, 2))
     print_tables(*out)
@@ -333,14 +365,14 @@ def pivot_tables(r: PivotRun) -> None:
             verdict_text(r, i),
             fmt(float(stopped), 4) if math.isfinite(stopped) else "—",
         ])
-    title = (f"{r.aircraft} pivoted about O (3.36): V = {r.V_ft_s:.4g} ft/s, CM_alphadot = {r.CM_alphadot:.4g} /rad, "
-             f"alpha0 = {r.alpha0_rad * DEG_PER_RAD:.4g} deg")
+    title = (f"{r.aircraft} pivoted about O (3.36): V = {speed_text(r.V_ft_s)}, CM_alphadot = "
+             f"{r.CM_alphadot:.4g} /rad, alpha0 = {r.alpha0_rad * DEG_PER_RAD:.4g} deg")
     caption = (f"x = pivot O, + forward of R; aerodynamic centre x_ac = {r.x_ac:.4f} cbar. O ahead of it "
                "oscillates about alpha_e (CM(alpha_e) = 0), behind it diverges, at it is neutral (no restoring "
                f"moment: alpha drifts). The verdict is the stiffness sign of (3.36); the run shows it: the "
                "simulated period and damping below, the time |alpha| reached 90 deg. "
-               f"J = {r.J_slug_ft2:.4g} slug*ft^2, density {r.rho_slug_ft3:.5g} slug/ft^3, "
-               f"t = 0 .. {r.duration_s:g} s.")
+               + units.words(f"J = {r.J_slug_ft2:.4g} slug*ft^2, density {r.rho_slug_ft3:.5g} slug/ft^3, ")
+               + f"t = 0 .. {r.duration_s:g} s.")
     out = [_left(table(title, ["x\n[cbar]", "alpha_e\n[deg]", "CMa_O\n[1/rad]", "x - x_ac\n[cbar]", "verdict",
                                 "|alpha| = 90\ndeg at [s]"], rows, caption=caption), 4)]
     osc = [i for i, v in enumerate(r.verdict) if v == "oscillates"]
@@ -360,37 +392,61 @@ SUMMARY_KEYS = ("V_ft_s", "alpha_deg", "theta_deg", "q_deg_s", "gamma_deg", "p_f
 """The states of a batch's summary rows (final, min and max of each)."""
 
 Flown = tuple[dict[str, float], "Trajectory | Exception"]
-"""One flight of a batch: the values that made it and its trajectory (or why it has none: no trim)."""
+"""One flight of a batch: the values that made it and its trajectory (or why it has none: its error)."""
+
+
+def flight_failure(tr: Trajectory | Exception) -> str | None:
+    """Why a flight of a batch has no result (its error, or the event where it left the model); None if it has one.
+
+    Ground contact is an event, not a failure: that flight has its result.
+    """
+    if isinstance(tr, Exception):
+        return str(tr)
+    stop = tr.stopped
+    return stop.message if stop is not None and stop.left_model else None
 
 
 def batch_row(values: dict[str, float], tr: Trajectory | Exception) -> dict[str, Any]:
-    """One flight's summary: the values that made it, how it ended, final/min/max of the states, events."""
+    """One flight's summary: the values that made it, how it ended, final/min/max of the states, events.
+
+    A flight without a result has ``solved: false`` and the ``reason``; one that left the
+    model keeps what it flew until then.
+    """
     row: dict[str, Any] = dict(values)
+    reason = flight_failure(tr)
     if isinstance(tr, Exception):
-        return {**row, "solved": False, "reason": str(tr), "completed": False, "stopped_by": None,
+        return {**row, "solved": False, "reason": reason, "completed": False, "stopped_by": None,
                 "left_model": False, "t_end_s": None, "events": [], "trim": None, "final": None, "min": None,
                 "max": None, "evaluations": 0, "warnings": []}
     header, cols = flight_columns(tr)
     stats = {k: c for k, c in zip(header, cols, strict=True) if k in SUMMARY_KEYS}
     stop = tr.stopped
     row.update({
-        "solved": True, "reason": None, "completed": stop is None, "stopped_by": None if stop is None else stop.kind,
-        "left_model": bool(stop is not None and stop.left_model), "t_end_s": float(tr.t_s[-1]),
-        "events": [event_record(e) for e in tr.events],
+        "solved": reason is None, "reason": reason, "completed": stop is None,
+        "stopped_by": None if stop is None else stop.kind, "left_model": bool(stop is not None and stop.left_model),
+        "t_end_s": float(tr.t_s[-1]), "events": [event_record(e) for e in tr.events],
         "trim": None if tr.trim is None else trim_record(tr.trim),
         "final": {k: float(c[-1]) for k, c in stats.items()},
         "min": {k: float(np.min(c)) for k, c in stats.items()},
         "max": {k: float(np.max(c)) for k, c in stats.items()},
         "evaluations": tr.n_evaluations, "warnings": list(tr.warnings),
     })
+    if tr.wind is not None:  # still air keeps exactly the keys above
+        row["wind"] = wind_record(tr)
+        row["load_factor"] = load_factor_record(tr)
     return row
 
 
-def batch_record(aircraft: str, keys: tuple[str, ...], flights: list[Flown], duration_s: float,
-                 dt_s: float) -> dict[str, Any]:
+def batch_record(aircraft: str, keys: tuple[str, ...], flights: list[Flown], duration_s: float, dt_s: float,
+                 throttle_unit: str | None = None) -> dict[str, Any]:
     """``simulate --json`` with lists or ranges: ``{..., "rows": [one summary per flight]}``."""
-    return {"aircraft": aircraft, "mode": "batch", "swept": list(keys), "flights": len(flights),
-            "duration_s": duration_s, "dt_s": dt_s, "rows": [batch_row(v, tr) for v, tr in flights]}
+    rows = [batch_row(v, tr) for v, tr in flights]
+    swept = [key_value(k, 0.0)[0] for k in keys]  # the rows' key names, SI ones in SI units
+    head: dict[str, Any] = {"aircraft": aircraft, "mode": "batch", "swept": swept, "flights": len(flights),
+                            "n_solved": sum(1 for r in rows if r["solved"])}
+    if throttle_unit is not None:
+        head["throttle_unit"] = throttle_unit
+    return {**head, "duration_s": duration_s, "dt_s": dt_s, "rows": rows}
 
 
 def batch_columns(keys: tuple[str, ...], flights: list[Flown]) -> tuple[list[str], list[NDArray]]:
@@ -398,6 +454,7 @@ def batch_columns(keys: tuple[str, ...], flights: list[Flown]) -> tuple[list[str
     rows = [batch_row(v, tr) for v, tr in flights]
     header = [*keys, "solved", "completed", "stopped_by", "t_end_s"]
     header += [f"{w}_{k}" for w in ("final", "min", "max") for k in SUMMARY_KEYS]
+    header.append("reason")
 
     def cell(row: dict[str, Any], name: str) -> Any:
         if name in row:
@@ -409,40 +466,84 @@ def batch_columns(keys: tuple[str, ...], flights: list[Flown]) -> tuple[list[str
     return header, [np.array([cell(r, h) for r in rows], dtype=object) for h in header]
 
 
+def key_value(key: str, value: float) -> tuple[str, float]:
+    """A swept row key and its value in the units shown (``V_ft_s``, 150 -> ``V_m_s``, 45.72 in SI units)."""
+    if not units.is_si():
+        return key, value
+    if key == "throttle":
+        return key, float(units.throttle(value, units.current().throttle_unit))
+    name, factor = units.column(key)
+    return name, value * factor
+
+
 def flight_file_name(values: dict[str, float]) -> str:
-    """A flight's CSV name in ``--csv DIR/``, from the values that made it: ``x_cm=-0.1,V_ft_s=150.csv``."""
-    return ",".join(f"{k}={v:.6g}" for k, v in values.items()) + ".csv"
+    """A flight's CSV name in ``--csv DIR/``, from the values that made it: ``x_cm=-0.1,V_ft_s=150.csv``.
+
+    In SI units the keys and values are SI: ``V_m_s=45.72``.
+    """
+    return ",".join("{}={:.6g}".format(*key_value(k, v)) for k, v in values.items()) + ".csv"
 
 
-def batch_tables(aircraft: str, keys: tuple[str, ...], flights: list[Flown]) -> None:
-    """One line per flight: the swept values, how it ended, final V, alpha and h, the alpha extremes."""
+def flight_label(values: dict[str, float]) -> str:
+    """The values that made a flight, for messages and legends: ``x_cm=-0.1 V_ft_s=150`` (SI keys in SI units)."""
+    return " ".join("{}={:.6g}".format(*key_value(k, v)) for k, v in values.items())
+
+
+_END = {NoSolutionError: "no trim", SimulationError: "failed", InputError: "bad start"}
+
+
+def end_text(tr: Trajectory | Exception) -> str:
+    """How a flight of a batch ended, in a few words: ``completed``, ``ground``, ``left model (alpha)``, ``no trim``."""
+    if isinstance(tr, Exception):
+        return next((text for kind, text in _END.items() if isinstance(tr, kind)), "failed")
+    if tr.stopped is None:
+        return "completed"
+    return f"left model ({tr.stopped.kind})" if tr.stopped.left_model else tr.stopped.kind
+
+
+def batch_tables(aircraft: str, keys: tuple[str, ...], flights: list[Flown], headers: tuple[str, ...] = ()) -> None:
+    """One line per flight (up to 40, evenly spaced): the swept values, how it ended, final V, alpha and h,
+    the alpha extremes; in the units shown."""
     rows = []
-    for values, tr in flights:
-        cells = [fmt(values[k]) for k in keys]
+    picked = _table_subset(len(flights))
+    for values, tr in (flights[i] for i in picked):
+        cells = [fmt(key_value(k, values[k])[1]) for k in keys]
         if isinstance(tr, Exception):
-            rows.append([*cells, "no trim", "—", "—", "—", "—", "—"])
+            rows.append([*cells, end_text(tr), "—", "—", "—", "—", "—"])
             continue
         a = tr.alpha_rad * DEG_PER_RAD
-        end = "completed" if tr.stopped is None else tr.stopped.kind
-        rows.append([*cells, end, fmt(float(tr.t_s[-1]), 5), fmt(float(tr.V_ft_s[-1]), 5), fmt(float(a[-1])),
-                     fmt(float(tr.h_ft[-1]), 5), f"{fmt(float(np.min(a)))} .. {fmt(float(np.max(a)))}"])
-    header = [*keys, "end", "t_end [s]", "V final\n[ft/s]", "alpha final\n[deg]", "h final [ft]", "alpha [deg]"]
+        V, h = units.value(float(tr.V_ft_s[-1]), "speed"), units.value(float(tr.h_ft[-1]), "length")
+        rows.append([*cells, end_text(tr), fmt(float(tr.t_s[-1]), 5), fmt(V, 5), fmt(float(a[-1])), fmt(h, 5),
+                     f"{fmt(float(np.min(a)))} .. {fmt(float(np.max(a)))}"])
+    names = list(headers) if len(headers) == len(keys) else [key_value(k, 0.0)[0] for k in keys]
+    header = [*names, "end", "t_end [s]", f"V final\n[{units.unit('speed')}]", "alpha final\n[deg]",
+              f"h final\n[{units.unit('length')}]", "alpha [deg]"]
     stopped = sum(1 for _, tr in flights if not isinstance(tr, Exception) and tr.stopped is not None)
-    print_tables(table(f"{aircraft}: {len(flights)} flights ({stopped} stopped early)", header, rows,
-                       caption="every combination of the lists and ranges, flown as one batch; --json and --csv "
-                               "give final, min and max of every state and the events per flight"))
+    failed = sum(1 for _, tr in flights if flight_failure(tr) is not None)
+    shown_rows = "" if len(picked) == len(flights) else f"; {len(picked)} of them shown, evenly spaced"
+    print_tables(table(f"{aircraft}: {len(flights)} flights ({stopped} stopped early, {failed} without a result)",
+                       header, rows,
+                       caption="every combination of the lists and ranges, flown as one batch" + shown_rows
+                               + "; --json and --csv have every state's final, min and max, the events, the reasons"))
+
+
+def _table_subset(total: int, most: int = 40) -> list[int]:
+    """All rows up to `most`, else evenly spaced ones, first and last among them (as the ranged commands show)."""
+    if total <= most:
+        return list(range(total))
+    return sorted(set(np.linspace(0, total - 1, most).round().astype(int).tolist()))
 
 
 def air_text(tr: Trajectory) -> str:
-    """The moving air in words ('' in still air)."""
+    """The moving air in words ('' in still air), in the units shown."""
     field = tr.wind
     if field is None:
         return ""
     w, parts = field.wind, []
     if w.headwind_ft_s or w.up_ft_s:
         parts.append(f"steady headwind {w.headwind_ft_s:.4g} ft/s, updraft {w.up_ft_s:.4g} ft/s")
-    if w.shear_1_s:
-        parts.append(f"shear {w.shear_1_s * 1000:.4g} ft/s per 1000 ft")
+    if w.shear_1_s:  # per second either way: X ft/s per 1000 ft is X m/s per 1000 m
+        parts.append(f"shear {w.shear_1_s * 1000:.4g} {units.unit('speed')} per 1000 {units.unit('length')}")
     for g in field.gusts:
         axis = "vertical (up +)" if g.axis == "w" else "horizontal (headwind +)"
         parts.append(f"1-cos {axis} gust {g.amplitude_ft_s:.3g} ft/s at {g.start_s:g} s for {g.duration_s:.3g} s")
@@ -450,6 +551,7 @@ def air_text(tr: Trajectory) -> str:
     if series is not None:
         par = series.parameters
         level = series.turbulence.intensity or "given sigma"
-        parts.append(f"Dryden turbulence ({level}, MIL-F-8785C): sigma_u {par.sigma_u_ft_s:.3g}, sigma_w "
-                     f"{par.sigma_w_ft_s:.3g} ft/s, L_u {par.L_u_ft:.4g}, L_w {par.L_w_ft:.4g} ft, seed {series.seed}")
-    return "; ".join(parts)
+        parts.append(f"Dryden turbulence ({level}, MIL-F-8785C): sigma_u {par.sigma_u_ft_s:.3g} ft/s, sigma_w "
+                     f"{par.sigma_w_ft_s:.3g} ft/s, L_u {par.L_u_ft:.4g} ft, L_w {par.L_w_ft:.4g} ft, "
+                     f"seed {series.seed}")
+    return units.words("; ".join(parts))

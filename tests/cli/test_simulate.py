@@ -239,7 +239,8 @@ BAD_ARGS = [
     ["transport", "--pivot", "--x-cm", "0.25,0"],
     ["transport", "--pivot", "--speed", "400", "--throttle", "0.3"],
     ["cessna182"],
-    ["cessna182", "--throttle", "100", "--x-cm", "0,0.1"],
+    ["cessna182", "--throttle", "100", "--x-cm", "0,0.1", "--set", "mass.x_cm=0,0.1"],
+    ["cessna182", "--throttle", "100", "--x-cm", "0,5"],
     ["cessna182", "--throttle", "100", "--duration", "-5"],
     ["cessna182", "--throttle", "100", "--schedule", "missing.csv"],
 ]

@@ -64,9 +64,6 @@ def test_a_flight_that_hits_the_ground_is_reported_in_its_row() -> None:
                             "--json")).stdout)
     low, high = out["rows"]
     assert low["stopped_by"] == "ground" and low["t_end_s"] < 60 and low["events"][0]["kind"] == "ground"
+    assert low["solved"] and low["reason"] is None  # ground contact is an event, not a failure
     assert high["completed"] and high["t_end_s"] == 60
 
-
-def test_ranges_with_wind_are_refused() -> None:
-    result = run("simulate", "cessna182", "--throttle", "100,120", "--wind", "10")
-    assert result.exit_code == 2 and "still air" in result.output
