@@ -233,6 +233,10 @@ def _throttle_factor(throttle_unit: Any) -> float:
     return KW_PER_HP if throttle_unit == "hp" else 1.0
 
 
+_KEY_LISTS = ("swept",)
+"""Keys whose value is a list of other keys' names (renamed with them)."""
+
+
 def record(obj: Any, throttle_unit: str | None = None) -> Any:
     """A JSON value (object, list, number, text) in the units shown: keys renamed, numbers scaled, texts reworded.
 
@@ -256,6 +260,9 @@ def _record(obj: Any, throttle_unit: str | None) -> Any:
             name, factor = column(str(k))
             if name == "throttle":
                 factor = _throttle_factor(tu)
+            if k in _KEY_LISTS and isinstance(v, list):
+                out[name] = [column(x)[0] if isinstance(x, str) else x for x in v]
+                continue
             out[name] = _record(_scaled(v, factor), tu)
         return out
     if isinstance(obj, (list, tuple)):
@@ -263,6 +270,14 @@ def _record(obj: Any, throttle_unit: str | None) -> Any:
     if isinstance(obj, str):
         return words(obj)
     return obj
+
+
+def key_factor(key: str) -> float:
+    """The factor on a result key's values in the units shown (1 in imperial units; a throttle's hp to kW)."""
+    if not is_si():
+        return 1.0
+    name, factor = column(key)
+    return _throttle_factor(_DISPLAY.get().throttle_unit) if name == "throttle" else factor
 
 
 def columns(names: list[str] | tuple[str, ...]) -> tuple[list[str], list[float]]:

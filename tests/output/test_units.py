@@ -142,3 +142,14 @@ def test_words_keeps_the_value(x: float) -> None:
 def test_unknown_system_is_refused() -> None:
     with pytest.raises(ValueError, match="system"):
         units.use("metric")
+
+
+def test_swept_key_lists_are_renamed_and_throttle_factor() -> None:
+    units.use("si")
+    units.use_throttle("hp")
+    assert units.record({"swept": ["V_ft_s", "throttle", "mass.weight"]})["swept"] == ["V_m_s", "throttle",
+                                                                                          "mass.weight"]
+    assert units.key_factor("throttle") == pytest.approx(HP_KW)
+    assert units.key_factor("h_ft") == pytest.approx(FT)
+    units.use("imperial")
+    assert units.key_factor("h_ft") == 1.0
