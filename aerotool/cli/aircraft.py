@@ -43,9 +43,14 @@ def list_(json: options.JsonOpt = False) -> None:
 def show(aircraft: options.AircraftArg, sets: options.SetOpt = None, json: options.JsonOpt = False) -> None:
     """Every value of an aircraft, in one unit system (ft, slug, lb, s; angles in deg and rad).
 
+    --units si shows it in m, kg, N, s (and kW for a power model). A tabulated
+    aircraft also shows its table (alpha, CL, CM, CD).
+
     Examples:
 
         aerotool aircraft show transport
+
+        aerotool aircraft show cessna182-stall --units si
 
         aerotool aircraft show cessna182 --set aero.CM_alpha=-0.7 --json
     """

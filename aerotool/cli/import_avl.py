@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from enum import Enum
 from pathlib import Path
 from typing import Annotated, Optional
@@ -110,6 +111,31 @@ def _checked(text: str, output: str) -> list[str]:
     return plausibility_warnings(build_aircraft(parse_tree(text, output)))
 
 
+_SI_UNITS = {"lb": ("N", "force"), "slug*ft^2": ("kg*m^2", "inertia"), "ft^2": ("m^2", "area"), "ft": ("m", "length"),
+             "lb*s/ft": ("N*s/m", "")}
+"""The imperial units of the written file's values and their SI replacements (the quantity of :mod:`units`)."""
+_VALUE_LINE = re.compile(r"^(?P<key>  [A-Za-z_]+: )(?P<num>[-+0-9.eE]+) (?P<unit>lb\*s/ft|slug\*ft\^2|ft\^2|ft|lb)"
+                         r"(?: +(?P<comment># .*))?$")
+
+
+def _in_si(text: str) -> str:
+    """The aircraft file with its values in SI units (``weight: 10675.73 N``); comments, AVL's own values, stay."""
+    from aerotool.model.aircraft_writer import COMMENT_COLUMN, number
+    from aerotool.output import units
+
+    lines = []
+    for line in text.split("\n"):
+        m = _VALUE_LINE.match(line)
+        if m is not None:
+            si, quantity = _SI_UNITS[m["unit"]]
+            factor = units.UNITS[quantity].si_per_imperial if quantity else units.N_PER_LB / units.M_PER_FT
+            line = f"{m['key']}{number(float(m['num']) * factor)} {si}"
+            if m["comment"]:
+                line = f"{line.ljust(COMMENT_COLUMN - 1)} {m['comment']}"
+        lines.append(line)
+    return "\n".join(lines)
+
+
 def import_avl(
     run: RunArg,
     output: OutputOpt,
@@ -130,7 +156,8 @@ def import_avl(
     cbar its Cref. Drag: --cd-min and --k, else AVL's CDvis, e and Bref.
 
     AVL gives no weight, inertia, alpha-dot derivatives (set to 0) or propulsion
-    (no thrust until you add it). --json prints the values imported.
+    (no thrust until you add it). --json prints the values imported. With --units si
+    the file's values are written in SI units (N, kg*m^2, m^2, m).
 
     Examples:
 
@@ -144,11 +171,14 @@ def import_avl(
     from aerotool.model.aircraft_writer import aircraft_yaml, import_record
     from aerotool.output.console import info, warn
     from aerotool.output.files import Target, emit_json, plan, write_all
+    from aerotool.output.units import is_si
 
     choices = _choices(weight, pitch_inertia, length_unit, elevator, cd_min, k, x_cm)
     outputs = plan([Target("--output", output, suffixes=(".yaml", ".yml"))], json_on_stdout=json, inputs=(run,))
     imported = _imported(run, choices)
     text = aircraft_yaml(imported)
+    if is_si():
+        text = _in_si(text)
     for warning in (*imported.warnings, *_checked(text, output)):
         warn(warning)
     write_all(outputs, {"--output": text.encode()})

@@ -49,10 +49,10 @@ def neutral_point(
     common.check_cm("--x-cm", float(np.max(np.abs(xs))))
     result = neutral_point_report(ac, xs, parsing.angle_rad("--elevator", elevator))
     mp = manoeuvre_point(ac, xs, h_ft)
+    from aerotool.output.neutral_point_view import manoeuvre_record, manoeuvre_table
     from aerotool.output.records import neutral_point_record
     from aerotool.output.render import show
     from aerotool.output.tables import neutral_point_table
-    from aerotool.output.trim_view import manoeuvre_record, manoeuvre_table
 
     def record(r: NeutralPoint) -> dict[str, Any]:
         return {**neutral_point_record(r), **manoeuvre_record(mp)}
@@ -66,8 +66,8 @@ def neutral_point(
 
 def _variant_rows(variants: ranges.Variants, x_cm: str | None, elevator: str, json: bool) -> None:
     """One neutral-point record per combination of the swept --set values (the values that made it first)."""
+    from aerotool.output.neutral_point_view import manoeuvre_record, manoeuvre_rows_table
     from aerotool.output.records import neutral_point_record
-    from aerotool.output.trim_view import manoeuvre_record, manoeuvre_rows_table
 
     el = parsing.angle_rad("--elevator", elevator)
     given = None if x_cm is None else parsing.values("--x-cm", x_cm)

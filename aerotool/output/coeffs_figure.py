@@ -9,7 +9,7 @@ no pyplot, no global backend state, no display needed. The axes are styled by
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -19,6 +19,9 @@ from aerotool.core.results import CoefficientTable
 from aerotool.core.stall import StallPoint
 from aerotool.output.figures import figure_bytes, style_axes
 from aerotool.output.records import x_label
+
+if TYPE_CHECKING:
+    from aerotool.output.coeffs_rows import SweptTables
 
 MARKERS_UP_TO = 30
 """Curves with at most this many alphas are drawn with point markers."""
@@ -188,16 +191,7 @@ def best_lift_to_drag(table: CoefficientTable) -> tuple[float, float, bool] | No
 
 def _mark_alpha_limits(axes: Any, table: CoefficientTable, limits_rad: tuple[float, float]) -> None:
     """Shade alpha outside the file's limits on every alpha panel, and the CL there on the polar."""
-    lo, hi = (v * DEG_PER_RAD for v in limits_rad)
-    for ax in axes.flat:
-        if ax is axes[0, 1]:
-            continue
-        left, right = ax.get_xlim()
-        for edge in (lo, hi):
-            ax.axvline(edge, color="0.35", ls=":", lw=1.1)
-        ax.axvspan(min(left, lo) - 1e3, lo, color="0.5", alpha=0.12, lw=0)
-        ax.axvspan(hi, max(right, hi) + 1e3, color="0.5", alpha=0.12, lw=0)
-        ax.set_xlim(left, right)
+    _shade_alpha_limits(axes, limits_rad)
     lift = _linear_fit(table.alpha_rad, table.CL, 1)
     if lift is not None:
         ax = axes[0, 1]
@@ -212,8 +206,22 @@ def _mark_alpha_limits(axes: Any, table: CoefficientTable, limits_rad: tuple[flo
 
 def _mark_stall(axes: Any, table: CoefficientTable, stall: StallPoint) -> str:
     """CL_max on the CL panel and the polar, the table's ends on every alpha panel; the title's words for them."""
-    lo, hi = (v * DEG_PER_RAD for v in stall.alpha_range_rad)
+    words = _hatch_table_ends(axes, stall)
     peak = stall.alpha_CL_max_rad * DEG_PER_RAD
+    ax = axes[0, 0]
+    ax.plot(peak, stall.CL_max, "v", color="C3", ms=8, zorder=5)
+    ax.annotate(f"CL_max = {stall.CL_max:.4g}\nat alpha = {peak:.3g} deg", (peak, stall.CL_max),
+                textcoords="offset points", xytext=(-10, -4), ha="right", va="top", fontsize=9, color="C3")
+    ax = axes[0, 1]
+    ax.axvline(stall.CL_max, color="C3", ls="--", lw=1.0)
+    ax.annotate(f"CL_max = {stall.CL_max:.4g}", (stall.CL_max, float(np.nanmax(table.CD))), textcoords="offset points",
+                xytext=(-4, -12), ha="right", fontsize=9, color="C3")
+    return "; " + words
+
+
+def _hatch_table_ends(axes: Any, stall: StallPoint) -> str:
+    """The aerodynamic table's ends on every alpha panel, hatched beyond; the title's words for them."""
+    lo, hi = (v * DEG_PER_RAD for v in stall.alpha_range_rad)
     for ax in axes.flat:
         if ax is axes[0, 1]:
             continue
@@ -223,15 +231,7 @@ def _mark_stall(axes: Any, table: CoefficientTable, stall: StallPoint) -> str:
         ax.axvspan(min(left, lo) - 1e3, lo, facecolor="none", edgecolor="C3", hatch="//", alpha=0.3, lw=0)
         ax.axvspan(hi, max(right, hi) + 1e3, facecolor="none", edgecolor="C3", hatch="//", alpha=0.3, lw=0)
         ax.set_xlim(left, right)
-    ax = axes[0, 0]
-    ax.plot(peak, stall.CL_max, "v", color="C3", ms=8, zorder=5)
-    ax.annotate(f"CL_max = {stall.CL_max:.4g}\nat alpha = {peak:.3g} deg", (peak, stall.CL_max),
-                textcoords="offset points", xytext=(-10, -4), ha="right", va="top", fontsize=9, color="C3")
-    ax = axes[0, 1]
-    ax.axvline(stall.CL_max, color="C3", ls="--", lw=1.0)
-    ax.annotate(f"CL_max = {stall.CL_max:.4g}", (stall.CL_max, float(np.nanmax(table.CD))), textcoords="offset points",
-                xytext=(-4, -12), ha="right", fontsize=9, color="C3")
-    return f"; hatched: outside the aerodynamic table {lo:g} .. {hi:g} deg (no data)"
+    return f"hatched: outside the aerodynamic table {lo:g} .. {hi:g} deg (no data)"
 
 
 def _readable_ticks(ax: Any) -> None:
@@ -318,3 +318,159 @@ def _cp_panels(axes: Any, table: CoefficientTable, a: NDArray[np.float64], marke
         for ax in (axes[2, 0], axes[2, 1]):
             ax.axvline(a0, color="0.5", lw=0.8, ls="--", label=f"CL = 0 at alpha = {a0:.3g} deg")
             ax.legend(fontsize=9)
+
+
+# --- several aircraft variants (coeffs --set KEY=LIST|RANGE) ------------------------------------------------------
+
+MAX_VARIANT_LINES = 12
+"""Most variants a variant sheet draws; more are thinned evenly (the first and the last always drawn)."""
+POINT_STYLES = ("-", "--", ":", "-.")
+"""Line styles of the moment points on the variant sheet (cycled)."""
+
+
+def drawn_variants(n: int, most: int = MAX_VARIANT_LINES) -> list[int]:
+    """The variants drawn: all up to `most`, else `most` evenly spaced ones (first and last among them)."""
+    if n <= most:
+        return list(range(n))
+    return sorted(set(np.linspace(0, n - 1, most).round().astype(int).tolist()))
+
+
+def _variant_colors(count: int, one_key: bool) -> list[Any]:
+    """A sequential colour per variant for one swept key (the order reads as the trend), else distinct ones."""
+    from matplotlib import colormaps
+
+    if one_key:
+        cmap = colormaps["viridis"]
+        return [cmap(0.9 * i / max(count - 1, 1)) for i in range(count)]
+    cmap = colormaps["tab10" if count <= 10 else "tab20"]
+    return [cmap(i % cmap.N) for i in range(count)]
+
+
+def build_variant_sheet(swept: SweptTables, alpha_limits_rad: tuple[float, float] | None = None) -> Any:
+    """The variant sheet as a matplotlib Figure (see :func:`render_variant_sheet`)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    shown = drawn_variants(len(swept.tables))
+    colors = _variant_colors(len(shown), len(swept.keys) == 1)
+    first = swept.tables[0]
+    fig = Figure(figsize=(16, 13), dpi=FIGURE_DPI, layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(3, 3)
+    for color, v in zip(colors, shown):
+        _variant_curves(axes, swept.tables[v], color, swept.label(v))
+    _variant_legends(axes, first, _variant_points(swept))
+    notes = []
+    if alpha_limits_rad is not None:
+        notes.append(_shade_alpha_limits(axes, alpha_limits_rad))
+    if first.stall is not None:
+        notes.append(_hatch_table_ends(axes, first.stall) + "; v: each variant's CL_max")
+    for ax in axes.flat:
+        _readable_ticks(ax)
+    count = f"{len(swept.tables)} aircraft variants" + (
+        f" ({len(shown)} drawn, evenly spaced; --csv/--json for all)" if len(shown) < len(swept.tables) else "")
+    about = "data about the reference point R; x = point on the zero-alpha line, + forward of R, fraction of cbar"
+    fig.suptitle(f"{swept.aircraft}: static aerodynamic coefficients of {count}, elevator "
+                 f"{first.elevator_rad * DEG_PER_RAD:.4g} deg\n{about}" + "".join(f"\n{n}" for n in notes),
+                 fontsize=13)
+    return fig
+
+
+def render_variant_sheet(swept: SweptTables, image_format: str = "png",
+                         alpha_limits_rad: tuple[float, float] | None = None) -> bytes:
+    """The coefficient sheet of several aircraft variants (``coeffs --set KEY=LIST|RANGE``), rendered in memory.
+
+    The panels of :func:`render_coefficient_sheet`, with every variant's curves overlaid
+    in one colour each, named in the legend of the CL panel by its swept values
+    (``mass.weight = 2000 lb``); at most :data:`MAX_VARIANT_LINES` variants are drawn
+    (evenly spaced, the title says so). The moment points are told apart by line style
+    (legend on the exact-CM panel), CX and CZ by solid and dashed lines. A tabulated
+    aircraft gets each variant's CL_max marked and the table's ends hatched; the file's
+    alpha limits are shaded.
+
+    Parameters
+    ----------
+    swept : SweptTables
+        The variants' tables and the values that made them.
+    image_format : {"png", "svg", "pdf"}
+    alpha_limits_rad : (float, float), optional
+        The aircraft's alpha limits (the same for every variant: limits are not swept).
+
+    Returns
+    -------
+    bytes
+    """
+    return figure_bytes(build_variant_sheet(swept, alpha_limits_rad), image_format)
+
+
+def _variant_curves(axes: Any, t: CoefficientTable, color: Any, label: str) -> None:
+    """One variant's curves on every panel, in its colour (the moment points by line style)."""
+    a = t.alpha_rad * DEG_PER_RAD
+    marker = "." if a.size <= MARKERS_UP_TO else None
+    axes[0, 0].plot(a, t.CL, color=color, marker=marker, label=label)
+    axes[0, 1].plot(t.CL, t.CD, color=color, marker=marker)
+    axes[0, 2].plot(a, t.L_over_D, color=color, marker=marker)
+    axes[1, 0].plot(a, t.CX, color=color, marker=marker, ls="-")
+    axes[1, 0].plot(a, t.CZ, color=color, marker=marker, ls="--")
+    for i in range(t.x.size):
+        style = POINT_STYLES[i % len(POINT_STYLES)]
+        axes[1, 1].plot(a, t.CM_exact[i], color=color, ls=style)
+        axes[1, 2].plot(a, t.CM_approx[i], color=color, ls=style)
+        axes[2, 2].plot(a, t.CM_exact[i] - t.CM_approx[i], color=color, ls=style)
+    _plot_broken(axes[2, 0], *_gap_at_sign_change(a, t.x_cp, t.CL), color=color, marker=marker)
+    _plot_broken(axes[2, 1], *_gap_at_sign_change(a, t.CMalpha_cp, t.CL), color=color, marker=marker)
+    if t.stall is not None:
+        axes[0, 0].plot(t.stall.alpha_CL_max_rad * DEG_PER_RAD, t.stall.CL_max, "v", color=color, ms=8, zorder=5)
+
+
+def _variant_legends(axes: Any, first: CoefficientTable, point_names: list[str]) -> None:
+    """Titles, labels and zero lines; legends of the variants, of CX/CZ and of the moment points."""
+    from matplotlib.lines import Line2D
+
+    axes[0, 0].legend(fontsize=8)
+    axes[1, 0].legend([Line2D([], [], color="0.2", ls="-"), Line2D([], [], color="0.2", ls="--")],
+                      ["CX (+ forward)", "CZ (+ down)"], fontsize=9)
+    handles = [Line2D([], [], color="0.2", ls=POINT_STYLES[i % len(POINT_STYLES)]) for i in range(first.x.size)]
+    for ax in (axes[1, 1], axes[1, 2]):
+        ax.legend(handles, point_names, fontsize=9)
+    titles = [
+        ((0, 0), "lift coefficient CL vs alpha (3.13, 3.31)", ALPHA_LABEL, "CL [-]"),
+        ((0, 1), "drag polar CD vs CL (3.14)", "CL [-]", "CD [-]"),
+        ((0, 2), "lift-to-drag ratio CL/CD vs alpha", ALPHA_LABEL, "CL/CD [-]"),
+        ((1, 0), "body-axis force coefficients CX, CZ (3.12)", ALPHA_LABEL, "CX, CZ [-]"),
+        ((1, 1), "exact CM about x: CM_R + CZ x - CX z (3.17)", ALPHA_LABEL, "CM [-]"),
+        ((1, 2), "approximate CM about x: CM_R - CL x (3.20)", ALPHA_LABEL, "CM [-]"),
+        ((2, 0), f"centre of pressure x_cp = CM_R/CL (3.22)\nnot shown where |x_cp| > {first.x_cp_clip:g} cbar",
+         ALPHA_LABEL, "x_cp [cbar, + fwd of R]"),
+        ((2, 1), f"CMalpha about the cp (3.24 at x_cp)\nnot shown where |x_cp| > {first.x_cp_clip:g} cbar",
+         ALPHA_LABEL, "CMalpha_cp [1/rad]"),
+        ((2, 2), "exact - approximate CM", ALPHA_LABEL, "delta CM [-]"),
+    ]
+    for (i, j), title, xlabel, ylabel in titles:
+        ax = axes[i, j]
+        if (i, j) != (0, 1):
+            _zero_line(ax, *(line.get_ydata() for line in ax.get_lines()))
+        style_axes(ax, title, xlabel, ylabel)
+
+
+def _shade_alpha_limits(axes: Any, limits_rad: tuple[float, float]) -> str:
+    """Shade alpha outside the file's limits on every alpha panel; the title's words for it."""
+    lo, hi = (v * DEG_PER_RAD for v in limits_rad)
+    for ax in axes.flat:
+        if ax is axes[0, 1]:
+            continue
+        left, right = ax.get_xlim()
+        for edge in (lo, hi):
+            ax.axvline(edge, color="0.35", ls=":", lw=1.1)
+        ax.axvspan(min(left, lo) - 1e3, lo, color="0.5", alpha=0.12, lw=0)
+        ax.axvspan(hi, max(right, hi) + 1e3, color="0.5", alpha=0.12, lw=0)
+        ax.set_xlim(left, right)
+    return f"shaded: outside the file's alpha limits {lo:g} .. {hi:g} deg"
+
+
+def _variant_points(swept: SweptTables) -> list[str]:
+    """The moment points' legend: ``x = 0.25 cbar`` each, or the mass centre when each variant has its own."""
+    first = swept.tables[0]
+    if all(np.array_equal(t.x, first.x) and np.array_equal(t.z, first.z) for t in swept.tables):
+        return [_point_label(float(x), float(z)) for x, z in zip(first.x, first.z, strict=True)]
+    return ["each variant's mass centre (x_cm, z_cm)"]

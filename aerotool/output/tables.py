@@ -115,10 +115,12 @@ def span_format(low: float, high: float, digits: int = 4) -> ColumnFormat:
 
 
 def table(title: str, headers: Sequence[str], rows: Sequence[Sequence[str]], caption: str | None = None,
-          compact: bool = False) -> Any:
+          compact: bool = False, keys: int = 1) -> Any:
     """A rich Table with right-aligned numeric columns; text is literal (no rich markup).
 
     `compact` drops the vertical rules (for wide tables that must fit 100 columns).
+    `keys` is how many leading columns name a row: a table too wide for the terminal
+    repeats them in each part (:func:`print_tables`).
     """
     from rich import box
     from rich.table import Table
@@ -132,7 +134,8 @@ def table(title: str, headers: Sequence[str], rows: Sequence[Sequence[str]], cap
                                                  "coefficient", "mode", "note") else "right", overflow="fold")
     for row in rows:
         t.add_row(*(Text(c) for c in row))
-    t.aerotool_cells = (title, list(headers), [list(r) for r in rows], caption, compact)  # type: ignore[attr-defined]
+    t.aerotool_cells = (title, list(headers), [list(r) for r in rows], caption, compact,  # type: ignore[attr-defined]
+                        max(1, min(keys, len(headers) - 1)))
     return t
 
 
@@ -140,7 +143,7 @@ def print_tables(*tables: Any) -> None:
     """Print tables on stdout; a table wider than the terminal is split by columns.
 
     Numbers are never cut: the columns that do not fit go into a further table that
-    repeats the first (key) column, with a title saying it continues.
+    repeats the key columns (the first, or the table's `keys`), with a title saying it continues.
     """
     console = stdout_console()
     for t in tables:
@@ -152,14 +155,15 @@ def _fit_width(t: Any, console: Any) -> list[Any]:
     cells = getattr(t, "aerotool_cells", None)
     if cells is None or _natural_width(t, console) <= console.width:
         return [t]
-    title, headers, _rows, caption, _compact = cells
+    title, headers, _rows, caption, _compact, keys = cells
+    lead = list(range(keys))
     groups: list[list[int]] = []
-    current: list[int] = [0]
-    for j in range(1, len(headers)):
+    current: list[int] = list(lead)
+    for j in range(keys, len(headers)):
         trial = [*current, j]
-        if len(current) > 1 and _natural_width(_subtable(t, cells, trial, ""), console) > console.width:
+        if len(current) > keys and _natural_width(_subtable(t, cells, trial, ""), console) > console.width:
             groups.append(current)
-            current = [0, j]
+            current = [*lead, j]
         else:
             current = trial
     groups.append(current)
@@ -176,8 +180,8 @@ def _natural_width(t: Any, console: Any) -> int:
 
 
 def _subtable(t: Any, cells: Any, cols: list[int], title: str, caption: str | None = None) -> Any:
-    _, headers, rows, _, compact = cells
-    sub = table(title, [headers[j] for j in cols], [[r[j] for j in cols] for r in rows], caption, compact)
+    _, headers, rows, _, compact, keys = cells
+    sub = table(title, [headers[j] for j in cols], [[r[j] for j in cols] for r in rows], caption, compact, keys)
     for new, j in zip(sub.columns, cols):
         new.justify = t.columns[j].justify
     return sub

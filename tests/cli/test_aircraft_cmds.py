@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import math
+import re
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -117,3 +119,115 @@ def test_validate_valid_files() -> None:
 def test_validate_needs_a_file() -> None:
     result = run("validate")
     assert result.exit_code == 2
+
+
+FT = 0.3048
+LBF = 4.4482216152605
+SLUG = LBF / FT
+HP_KW = 550 * FT * LBF / 1000
+BUNDLED = Path(__file__).resolve().parents[2] / "aerotool" / "aircraft"
+
+
+@pytest.fixture()
+def imperial_after() -> Iterator[None]:
+    """An ``--units si`` run leaves the display units set in this process: back to imperial after the test."""
+    from aerotool.output import units
+
+    yield
+    units.use("imperial")
+
+
+def table_rows(text: str) -> dict[str, list[str]]:
+    """quantity -> [value, unit] of the tables' rows (the first cell names the row)."""
+    rows = {}
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.split("│")[1:-1]]
+        if len(cells) >= 3:
+            rows[cells[0]] = cells[1:]
+    return rows
+
+
+@pytest.mark.parametrize("name", ["cessna182", "transport"])
+def test_show_table_in_si(name: str, imperial_after: None) -> None:
+    imperial = table_rows(run("show", name).stdout)
+    si_run = run("show", name, "--units", "si")
+    assert si_run.exit_code == 0, si_run.stderr
+    si = table_rows(si_run.stdout)
+    expected = {  # quantity: (factor, imperial unit, SI unit)
+        "weight W": (LBF, "lb", "N"), "mass m = W/g": (SLUG, "slug", "kg"),
+        "pitch inertia J2": (SLUG * FT**2, "slug*ft^2", "kg*m^2"), "wing area S": (FT**2, "ft^2", "m^2"),
+        "chord cbar": (FT, "ft", "m"), "gravity g": (FT, "ft/s^2", "m/s^2"),
+        "air density": (SLUG / FT**3, "slug/ft^3", "kg/m^3"), "thrust moment arm e_T": (FT, "ft", "m"),
+    }
+    if name == "transport":
+        expected |= {"static thrust T0": (LBF, "lb", "N"), "thrust slope TV": (LBF / FT, "lb*s/ft", "N*s/m")}
+    for quantity, (factor, imperial_unit, si_unit) in expected.items():
+        assert imperial[quantity][1] == imperial_unit and si[quantity][1] == si_unit, quantity
+        assert float(si[quantity][0]) == pytest.approx(float(imperial[quantity][0]) * factor, rel=1e-5, abs=1e-12)
+    if name == "cessna182":
+        assert si["throttle limits"] == [f"0 .. {230 * HP_KW:.4g}", "kW"]
+        assert si["thrust"][1] == "N" and "kW" in si["thrust"][0]
+    for same in ("x_cm (+ fwd of R)", "neutral point x_np", "alpha limits", "CL_alpha", "CM_q"):
+        assert si[same] == imperial[same], same
+    assert not re.search(r"\b(slug|ft|lb|hp)\b", si_run.stdout)
+
+
+def test_show_json_in_si_keeps_no_imperial_unit(imperial_after: None) -> None:
+    rec = json.loads(run("show", "transport", "--json", "--units", "si").stdout)
+
+    def keys(obj: object) -> set[str]:
+        if isinstance(obj, dict):
+            return set(obj) | {k for v in obj.values() for k in keys(v)}
+        return set()
+
+    assert not [k for k in keys(rec) if any(t in k.split("_") for t in ("ft", "ft2", "ft3", "lb", "slug", "hp"))]
+    assert rec["weight_N"] == pytest.approx(162000 * LBF, rel=1e-14)
+    assert rec["pitch_inertia_kg_m2"] == pytest.approx(4.1e6 * SLUG * FT**2, rel=1e-14)
+    assert rec["propulsion"]["thrust_slope_N_s_m"] == pytest.approx(-38 * LBF / FT, rel=1e-14)
+    power = json.loads(run("show", "cessna182", "--json", "--units", "si").stdout)
+    assert power["propulsion"]["throttle_unit"] == "kW"
+    assert power["limits"]["throttle"] == pytest.approx([0.0, 230 * HP_KW], rel=1e-14)
+
+
+def test_show_si_file_in_si_gives_the_file_values(imperial_after: None) -> None:
+    """The SI fixture shown in SI units gives back its own numbers (11787.8 N, 1.49352 m)."""
+    rows = table_rows(run("show", str(FIXTURES / "cessna182_si.yaml"), "--units", "si").stdout)
+    assert float(rows["weight W"][0]) == pytest.approx(11787.787280440323, rel=1e-5)  # 6 significant digits
+    assert float(rows["chord cbar"][0]) == pytest.approx(1.49352, rel=1e-5)
+    assert float(rows["wing area S"][0]) == pytest.approx(16.16512896, rel=1e-5)
+
+
+def test_show_a_table_aircraft_gives_its_table(imperial_after: None) -> None:
+    import yaml
+
+    data = yaml.safe_load((BUNDLED / "cessna182-stall.yaml").read_text())["aero"]["table"]
+    rec = json.loads(run("show", "cessna182-stall", "--json").stdout)
+    assert rec["aero_table"]["alpha_deg"] == pytest.approx(data["alpha_deg"], rel=1e-12)
+    for column in ("CL", "CM", "CD"):
+        assert rec["aero_table"][column] == data[column], column
+    assert rec["aero_tangent_alpha_deg"] == 0.0
+    result = run("show", "cessna182-stall", "--units", "si")
+    assert result.exit_code == 0, result.stderr
+    lines = [line for line in result.stdout.splitlines() if line.count("│") == 5]
+    tabulated = {float(c[0]): [float(v) for v in c[1:]] for c in
+                 ([x.strip() for x in line.split("│")[1:-1]] for line in lines) if c[0].lstrip("-").isdigit()}
+    assert sorted(tabulated) == data["alpha_deg"]
+    for i, alpha in enumerate(data["alpha_deg"]):
+        assert tabulated[alpha] == pytest.approx([data["CL"][i], data["CM"][i], data["CD"][i]], rel=1e-9)
+    text = " ".join(result.stdout.split())
+    assert "tangent at alpha = 0 deg" in text
+    assert f"stall speed about {95 * FT:.3g} m/s" in text  # the description, reworded
+    assert json.loads(run("show", "cessna182", "--json").stdout).get("aero_table") is None
+
+
+def test_validate_messages_in_si(tmp_path: Path, imperial_after: None) -> None:
+    """A plausibility warning of a valid file is reworded in SI units; the verdict is the same."""
+    text = (BUNDLED / "cessna182.yaml").read_text()
+    odd = tmp_path / "odd.yaml"
+    odd.write_text(text.replace("chord: 4.9 ft", "chord: 0.2 ft").replace("wing_area: 174 ft^2", "wing_area: 17 ft^2"))
+    imperial = run("validate", str(odd))
+    si = run("validate", str(odd), "--units", "si")
+    assert imperial.exit_code == si.exit_code == 0
+    assert "a 0.2 ft chord on a 17 ft^2 wing" in imperial.stderr
+    assert f"a {0.2 * FT:.3g} m chord on a {17 * FT**2:.3g} m^2 wing" in si.stderr
+    assert imperial.stderr.count("\n") == si.stderr.count("\n") == 2

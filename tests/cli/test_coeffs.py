@@ -359,3 +359,24 @@ def test_drag_free_polar_gives_null_not_warnings() -> None:
     assert [r["CD"] for r in rows] == [0.0, 0.0]
     assert [r["L_over_D"] for r in rows] == [None, None]
     assert rows[0]["CL"] == pytest.approx(CESSNA["CL0"], rel=1e-12)
+
+
+@pytest.mark.parametrize("name", ["transport", "cessna182-stall"])
+def test_si_changes_nothing_the_coefficients_are_dimensionless(tmp_path: Path, name: str) -> None:
+    """CL, CD, CM, x_cp (cbar), alpha (deg), CL_max: the same JSON, CSV, table and sheet in SI units."""
+    from aerotool.output import units
+
+    args = (name, "--alpha", "-4:20:2", "--x-cm", "0.25,-0.1")
+    try:
+        outputs = {}
+        for system in ("imperial", "si"):
+            csv_out, svg_out = tmp_path / f"{system}.csv", tmp_path / f"{system}.svg"
+            json_run = run(*args, "--json", "--csv", str(csv_out), "--png", str(svg_out), "--units", system)
+            table_run = run(*args, "--units", system)
+            assert json_run.exit_code == table_run.exit_code == 0, json_run.stderr + table_run.stderr
+            paths = svg_out.read_text().count("<path")
+            outputs[system] = (json_run.stdout, csv_out.read_text(), table_run.stdout, paths)
+    finally:
+        units.use("imperial")
+    assert outputs["si"] == outputs["imperial"]
+    assert "CL_max" in outputs["si"][0] or name == "transport"

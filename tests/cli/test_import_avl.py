@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable
+import re
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -229,3 +230,50 @@ def test_help_has_examples(run: Callable[..., Result]) -> None:
     for word in ("Examples", "--weight", "--pitch-inertia", "--length-unit", "--elevator", "--cd-min", "--k",
                  "--x-cm", "--json", "RUN.st"):
         assert word in result.stdout, word
+
+
+LBF = 4.4482216152605
+
+
+@pytest.fixture()
+def imperial_after() -> Iterator[None]:
+    """An ``--units si`` run leaves the display units set in this process: back to imperial after the test."""
+    from aerotool.output import units
+
+    yield
+    units.use("imperial")
+
+
+@pytest.mark.parametrize("length_unit", ["ft", "m"])
+def test_si_writes_the_values_in_si_and_loads_to_the_same_aircraft(tmp_path: Path, length_unit: str,
+                                                                    imperial_after: None) -> None:
+    args = (TWO, "--weight", "2400lb", "--pitch-inertia", "1300slug*ft^2", "--length-unit", length_unit)
+    imperial_out, si_out = tmp_path / "imperial.yaml", tmp_path / "si.yaml"
+    assert aerotool("aircraft", "import-avl", *args, "-o", str(imperial_out)).exit_code == 0
+    result = aerotool("aircraft", "import-avl", *args, "-o", str(si_out), "--units", "si")
+    assert result.exit_code == 0, result.stderr
+    text = si_out.read_text()
+    cref = 1.49 * (M_PER_FT if length_unit == "ft" else 1.0)
+    for line in (f"weight: {2400 * LBF:.10g} N", f"pitch_inertia: {1300 * LBF * M_PER_FT:.10g} kg*m^2",
+                 f"chord: {cref:.10g} m", "static_thrust: 0 N", "thrust_slope: 0 N*s/m"):
+        assert line in text, line
+    assert not [line for line in text.splitlines() if not line.lstrip().startswith("#")
+                and re.search(r": [-0-9.e+]+ (lb|ft|slug)", line)]
+    imperial, si = load_aircraft(str(imperial_out)), load_aircraft(str(si_out))
+    assert si.weight_lb == pytest.approx(imperial.weight_lb, rel=1e-9)
+    assert si.pitch_inertia_slug_ft2 == pytest.approx(imperial.pitch_inertia_slug_ft2, rel=1e-9)
+    assert si.wing_area_ft2 == pytest.approx(imperial.wing_area_ft2, rel=1e-9)
+    assert si.chord_ft == pytest.approx(imperial.chord_ft, rel=1e-9)
+    assert si.aero == imperial.aero and si.x_cm == imperial.x_cm and si.propulsion == imperial.propulsion
+    assert [line.split("#")[1] for line in text.splitlines() if "#" in line[1:]] == [
+        line.split("#")[1] for line in imperial_out.read_text().splitlines() if "#" in line[1:]]  # the same comments
+
+
+def test_si_json_of_an_import(tmp_path: Path, imperial_after: None) -> None:
+    args = (TWO, *BASE, "-o", str(tmp_path / "p.yaml"), "--json")
+    imperial = json.loads(aerotool("aircraft", "import-avl", *args).stdout)
+    si = json.loads(aerotool("aircraft", "import-avl", *args, "--units", "si").stdout)
+    assert si["weight_N"] == pytest.approx(imperial["weight_lb"] * LBF, rel=1e-14)
+    assert si["pitch_inertia_kg_m2"] == pytest.approx(imperial["pitch_inertia_slug_ft2"] * LBF * M_PER_FT, rel=1e-14)
+    assert si["aero"] == imperial["aero"] and si["x_np"] == imperial["x_np"]
+    assert si["avl"] == imperial["avl"] and si["length_unit"] == "m"  # AVL's own values, in its length unit

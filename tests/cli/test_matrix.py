@@ -268,3 +268,18 @@ def test_tables_never_cut_a_number(columns: str) -> None:
         assert result.exit_code == 0, result.output
         assert "…" not in result.stdout
         assert max(len(line) for line in result.stdout.splitlines()) <= int(columns)
+
+
+@pytest.mark.parametrize("args", [["1 1; 0 1"], ["cos(theta) sin(theta); -sin(theta) cos(theta)", "--theta", "30"],
+                                  ["[[2.5, 1e-3], [3, 4]]"], ["1 2 3; 4 5 6"]])
+def test_units_si_changes_nothing(args: list[str]) -> None:
+    """A matrix has no unit: --units si gives the same table, JSON and stderr byte for byte."""
+    from aerotool.output import units
+
+    try:
+        for extra in ([], ["--json"]):
+            imperial, si = run(*args, *extra), run(*args, *extra, "--units", "si")
+            assert imperial.exit_code == si.exit_code == 0
+            assert (si.stdout, si.stderr) == (imperial.stdout, imperial.stderr)
+    finally:
+        units.use("imperial")

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Iterator
 
 import pytest
 from typer.testing import CliRunner, Result
@@ -162,3 +163,66 @@ def test_set_range_rows_equal_single_runs() -> None:
                               "--set", f"aero.CM_q={row['aero.CM_q']}", "--json"))
         assert {k: row[k] for k in one} == pytest.approx(one)
         assert row["weight_lb"] == row["mass.weight"]
+
+
+LBF = 4.4482216152605
+FT = 0.3048
+KG_M3_PER_SLUG_FT3 = LBF / FT / FT**3
+
+
+def flat(text: str) -> str:
+    """The words of a table, captions unwrapped (rich wraps them at the table's width)."""
+    return " ".join(text.split())
+
+
+@pytest.fixture()
+def imperial_after() -> Iterator[None]:
+    """An ``--units si`` run leaves the display units set in this process: back to imperial after the test."""
+    from aerotool.output import units
+
+    yield
+    units.use("imperial")
+
+
+def test_si_json_converts_density_weight_and_height(imperial_after: None) -> None:
+    imperial = json_object(run("cessna182", "--altitude", "3000", "--x-cm", "0,0.1", "--json"))
+    si = json_object(run("cessna182", "--altitude", "3000", "--x-cm", "0,0.1", "--json", "--units", "si"))
+    assert si["density_kg_m3"] == pytest.approx(imperial["density_slug_ft3"] * KG_M3_PER_SLUG_FT3, rel=1e-12)
+    assert si["weight_N"] == pytest.approx(2650 * LBF, rel=1e-14)
+    assert si["h_m"] == pytest.approx(3000 * FT, rel=1e-14)
+    dimensionless = ("x_np", "CM_np", "x_cm", "static_margin", "CM_alpha_cm_per_rad", "x_mp", "manoeuvre_margin")
+    assert {k: si[k] for k in dimensionless} == {k: imperial[k] for k in dimensionless}
+    assert not [k for k in si if k.endswith(("_ft", "_lb", "_slug_ft3"))]
+
+
+def test_si_table_gives_the_manoeuvre_point_air_and_weight_in_si(imperial_after: None) -> None:
+    imperial = run("cessna182", "--altitude", "3000")
+    si = run("cessna182", "--altitude", "3000", "--units", "si")
+    assert imperial.exit_code == si.exit_code == 0
+    rho = json_object(run("cessna182", "--altitude", "3000", "--json"))["density_slug_ft3"]
+    assert f"{rho:.5g} slug/ft^3 at 3000 ft" in flat(imperial.stdout) and "(2650 lb)" in flat(imperial.stdout)
+    assert f"{rho * KG_M3_PER_SLUG_FT3:.5g} kg/m^3 at {3000 * FT:g} m" in flat(si.stdout)
+    assert f"({2650 * LBF:.6g} N)" in flat(si.stdout)
+    for word in ("slug", "ft", " lb"):
+        assert word not in si.stdout, word
+    # the neutral-point tables themselves are dimensionless: the same lines before the manoeuvre point
+    head = imperial.stdout.split("manoeuvre point")[0]
+    assert si.stdout.split("manoeuvre point")[0] == head
+
+
+def test_si_rows_table_shows_the_swept_weight_in_newtons(imperial_after: None) -> None:
+    args = ("cessna182", "--set", "mass.weight=2000,2600", "--x-cm", "0,0.1")
+    imperial, si = run(*args), run(*args, "--units", "si")
+    assert imperial.exit_code == si.exit_code == 0
+    assert "[lb]" in imperial.stdout and "2000 " in imperial.stdout and "0.002377 slug/ft^3" in flat(imperial.stdout)
+    assert "[N]" in si.stdout and f"{2000 * LBF:.6g}" in si.stdout and f"{2600 * LBF:.6g}" in si.stdout
+    assert f"{2.377e-3 * KG_M3_PER_SLUG_FT3:.5g} kg/m^3" in flat(si.stdout) and "slug" not in si.stdout
+    rows = json_object(run(*args, "--json", "--units", "si"))["rows"]
+    assert [r["mass.weight"] for r in rows] == pytest.approx([2000 * LBF, 2600 * LBF], rel=1e-14)
+    assert [r["weight_N"] for r in rows] == pytest.approx([2000 * LBF, 2600 * LBF], rel=1e-14)
+
+
+def test_rows_table_with_a_swept_density_says_each_row_has_its_own() -> None:
+    result = run("cessna182", "--set", "environment.density=0.002,0.0023")
+    assert result.exit_code == 0, result.stderr
+    assert "each row's density" in flat(result.stdout) and "[slug/ft^3]" in result.stdout
