@@ -11,6 +11,18 @@ from aerotool.core.aircraft import Aircraft
 from aerotool.model.loader import load_aircraft
 
 
+@pytest.fixture(autouse=True)
+def _imperial_display() -> object:
+    """Every test starts and ends in imperial display units (``--units si`` sets them for the process)."""
+    from aerotool.output import units
+
+    units.use("imperial")
+    units.use_throttle(None)
+    yield
+    units.use("imperial")
+    units.use_throttle(None)
+
+
 @pytest.fixture(scope="session")
 def cessna() -> Aircraft:
     """The bundled Cessna 182 (notes 4.4)."""

@@ -155,8 +155,8 @@ def _aero_table(ac: Aircraft) -> tuple[Any, ...]:
 def aircraft_tables(ac: Aircraft) -> None:
     """Tables of mass and geometry, aerodynamics (per rad and per deg; a table aircraft's table) and propulsion."""
     print_tables(
-        table(f"{ac.name}: {units.words(ac.description)}", ["quantity", "value", "unit"], _general_rows(ac),
-              caption=f"source: {units.words(ac.source)}" if ac.source else None),
+        table(f"{ac.name}: {ac.description}", ["quantity", "value", "unit"], _general_rows(ac),
+              caption=f"source: {ac.source}" if ac.source else None),
         *_aero_table(ac),
         table("propulsion", ["quantity", "value", "unit"], _propulsion_rows(ac)),
     )

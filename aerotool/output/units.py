@@ -263,13 +263,17 @@ def _record(obj: Any, throttle_unit: str | None) -> Any:
             if k in _KEY_LISTS and isinstance(v, list):
                 out[name] = [column(x)[0] if isinstance(x, str) else x for x in v]
                 continue
-            out[name] = _record(_scaled(v, factor), tu)
+            out[name] = v if k in _VERBATIM_KEYS and isinstance(v, str) else _record(_scaled(v, factor), tu)
         return out
     if isinstance(obj, (list, tuple)):
         return [_record(v, throttle_unit) for v in obj]
     if isinstance(obj, str):
         return words(obj)
     return obj
+
+
+_VERBATIM_KEYS = frozenset({"aircraft", "name", "description", "source", "file", "path"})
+"""Keys whose text is somebody's words (the aircraft file's), quoted as written in any units."""
 
 
 def key_factor(key: str) -> float:
@@ -357,8 +361,13 @@ def words(text: str) -> str:
 
     Each number followed by an imperial unit is converted, keeping about as many
     significant digits as it was written with (at least three); two numbers sharing a unit
-    (``60 to 120 ft/s``, ``[0, 230] hp``) are both converted.
+    (``60 to 120 ft/s``, ``[0, 230] hp``) are both converted. Quoted input is left as typed.
     """
     if not is_si() or not text:
         return text
-    return _TEXT.sub(_reworded, _SPAN.sub(_reworded_span, text))
+    parts = _QUOTED.split(text)  # quoted input ('-5 lb', as the user typed it) stays as written
+    return "".join(p if i % 2 else _TEXT.sub(_reworded, _SPAN.sub(_reworded_span, p)) for i, p in enumerate(parts))
+
+
+_QUOTED = re.compile(r"((?<![A-Za-z0-9])'[^'\n]*'(?![A-Za-z0-9])|\"[^\"\n]*\")")
+"""A quoted excerpt of the input (``'-5 lb'``, ``"90 kt"``); an apostrophe inside a word (AVL's) is not a quote."""

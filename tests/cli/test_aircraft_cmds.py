@@ -216,7 +216,7 @@ def test_show_a_table_aircraft_gives_its_table(imperial_after: None) -> None:
         assert tabulated[alpha] == pytest.approx([data["CL"][i], data["CM"][i], data["CD"][i]], rel=1e-9)
     text = " ".join(result.stdout.split())
     assert "tangent at alpha = 0 deg" in text
-    assert f"stall speed about {95 * FT:.3g} m/s" in text  # the description, reworded
+    assert "stall speed about 95 ft/s" in text  # the file's description, quoted as its author wrote it
     assert json.loads(run("show", "cessna182", "--json").stdout).get("aero_table") is None
 
 

@@ -122,6 +122,9 @@ def test_set_keys_are_named_per_run() -> None:
     ("cessna182, 3 ft", f"cessna182, {3 * FT:.3g} m"),
     ("alpha = 5, 100 ft", f"alpha = 5, {100 * FT:.3g} m"),
     ("at x1.5 ft", "at x1.5 ft"),
+    ("mass.weight: expected a positive weight, got '-5 lb'", "mass.weight: expected a positive weight, got '-5 lb'"),
+    ("AVL's run at 100 ft and 'x 3 ft'", f"AVL's run at {100 * FT:.3g} m and 'x 3 ft'"),
+    ('--speed: got "-5ft/s" at 10 ft/s', f'--speed: got "-5ft/s" at {10 * FT:.3g} m/s'),
 ])
 def test_words(text: str, expected: str) -> None:
     units.use("si")
@@ -153,3 +156,10 @@ def test_swept_key_lists_are_renamed_and_throttle_factor() -> None:
     assert units.key_factor("h_ft") == pytest.approx(FT)
     units.use("imperial")
     assert units.key_factor("h_ft") == 1.0
+
+
+def test_file_texts_are_quoted_as_written() -> None:
+    units.use("si")
+    got = units.record({"description": "stalls at 95 ft/s", "warnings": ["stalls at 95 ft/s"]})
+    assert got["description"] == "stalls at 95 ft/s"
+    assert got["warnings"] == [f"stalls at {95 * FT:.3g} m/s"]
