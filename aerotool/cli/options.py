@@ -96,8 +96,8 @@ SetOpt = Annotated[
         "--set",
         metavar="KEY=VALUE",
         help="Override an aircraft-file value, with units if you like: --set aero.CM_alphadot=-22. A list or "
-             "START:STOP:STEP sweeps it, one result per combination, where the command takes ranges (coeffs, neutral-point, "
-             "trim, sweep-cm, simulate, linearize, handling, response). Repeatable.",
+             "START:STOP:STEP sweeps it, one result per combination, where the command takes ranges (coeffs, "
+             "neutral-point, trim, sweep-cm, simulate, linearize, handling, response). Repeatable.",
     ),
 ]
 XcmListOpt = Annotated[
