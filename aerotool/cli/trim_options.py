@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -15,7 +15,7 @@ from aerotool.core.aircraft import Aircraft
 from aerotool.core.constants import DEG_PER_RAD, FT_LB_S_PER_HP
 from aerotool.core.errors import InputError
 from aerotool.core.trim import ELEVATOR_DOMAIN_RAD, GAMMA_DOMAIN_RAD
-from aerotool.core.trim_spec import TrimSpec
+from aerotool.core.trim_spec import MAX_LOAD_FACTOR, TrimSpec
 from aerotool.model import units as u
 
 
@@ -124,7 +124,10 @@ class TrimGrid:
     x_cm : ndarray or None
         Per-condition mass centres, or None for the aircraft's.
     size : int
-        Conditions per aircraft variant and height.
+        Conditions per aircraft variant, height and load factor.
+    load_factors : Axis or None
+        The ``--load-factor`` list or range (row key ``load_factor``): each value is one batch of
+        the conditions above, as each height is; None for the one load factor of `spec`.
     """
 
     spec: TrimSpec
@@ -132,6 +135,18 @@ class TrimGrid:
     varying: dict[str, NDArray]
     x_cm: NDArray | None
     size: int
+    load_factors: ranges.Axis | None = None
+
+    def specs(self) -> list[TrimSpec]:
+        """The spec of each load factor in turn (just `spec` without a ``--load-factor`` list)."""
+        if self.load_factors is None:
+            return [self.spec]
+        return [replace(self.spec, load_factor=n) for n in self.load_factors.values.tolist()]
+
+    @property
+    def pull_up(self) -> bool:
+        """Some trim of the grid is a pull-up (a load factor other than 1): its rows carry the pull-up keys."""
+        return any(s.load_factor != 1.0 for s in self.specs())
 
 
 def _within(limit: float) -> Callable[[NDArray], NDArray]:
@@ -169,6 +184,24 @@ def _trim_axes(ac: Aircraft, o: TrimOptions) -> list[ranges.Axis]:
 _FIELDS = {"V_ft_s": "V_ft_s", "gamma_deg": "gamma_rad", "elevator_deg": "elevator_rad", "throttle": "throttle"}
 
 
+def _load_factor_axis(text: str | None) -> ranges.Axis | None:
+    """The ``--load-factor`` list or range (None for a single value), each checked as a single one is."""
+    if not ranges.is_multi(text):
+        return None
+    assert text is not None
+    return ranges.option_axis("--load-factor", "load_factor", "load factor n [g]", text, u.DIMENSIONLESS, "",
+                              check=lambda v: (v > 0) & (v <= MAX_LOAD_FACTOR),
+                              expected=f"load factors above 0 and at most {MAX_LOAD_FACTOR:g}")
+
+
+def _check_pull_ups(grid: TrimGrid) -> None:
+    """Every pull-up of the grid is trimmed in level flight (gamma 0), as a single ``--load-factor`` is (exit 2)."""
+    pull_ups = [s for s in grid.specs() if s.load_factor != 1.0]  # each a TrimSpec checked as one trim's
+    gammas = [a.internal for a in grid.axes if a.key == "gamma_deg"]
+    if pull_ups and gammas and np.any(gammas[0] != 0.0):
+        replace(pull_ups[0], gamma_rad=float(gammas[0][gammas[0] != 0.0][0]))  # raises: gamma = 0 for a pull-up
+
+
 def trim_grid(ac: Aircraft, o: TrimOptions, x_cm: str | None = None) -> TrimGrid:
     """The conditions of `o` where some options are lists or ranges (``--speed 120:240:10``).
 
@@ -176,6 +209,7 @@ def trim_grid(ac: Aircraft, o: TrimOptions, x_cm: str | None = None) -> TrimGrid
     are fixed follows the same rules. `x_cm` is the ``--x-cm`` text when it is a list or range.
     """
     axes = _trim_axes(ac, o)
+    load_factors = _load_factor_axis(o.load_factor)
     first = {a.key: a.values[0] for a in axes}
 
     def one(name: str, text: str | None) -> str | None:  # a ranged option's first value, as text
@@ -184,8 +218,9 @@ def trim_grid(ac: Aircraft, o: TrimOptions, x_cm: str | None = None) -> TrimGrid
             return text
         return repr(float(first[key])) + ("hp" if name == "throttle" and ac.propulsion.model == "power" else "")
 
+    load_factor = o.load_factor if load_factors is None else repr(float(load_factors.values[0]))
     spec = trim_spec(ac, TrimOptions(one("throttle", o.throttle), one("speed", o.speed), o.glide,
-                                     one("elevator", o.elevator), one("gamma", o.gamma), o.moment, o.load_factor))
+                                     one("elevator", o.elevator), one("gamma", o.gamma), o.moment, load_factor))
     if x_cm is not None:
         xs = ranges.option_values("--x-cm", x_cm, u.DIMENSIONLESS, "")
         from aerotool.cli.common import check_cm
@@ -193,10 +228,12 @@ def trim_grid(ac: Aircraft, o: TrimOptions, x_cm: str | None = None) -> TrimGrid
         check_cm("--x-cm", float(np.max(np.abs(xs))))
         axes.append(ranges.Axis("--x-cm", "x_cm", xs, "x_cm [cbar, + fwd of R]", xs))
     size = ranges.grid_size(axes)
-    ranges.check_size(size)
+    ranges.check_size(size * (1 if load_factors is None else load_factors.values.size))
     product = ranges.grid(axes)
     varying = {_FIELDS[k]: v for k, v in product.items() if k != "x_cm"}
-    return TrimGrid(spec, tuple(axes), varying, product.get("x_cm"), size)
+    grid = TrimGrid(spec, tuple(axes), varying, product.get("x_cm"), size, load_factors)
+    _check_pull_ups(grid)
+    return grid
 
 
 @dataclass(frozen=True)
@@ -211,7 +248,8 @@ class Conditions:
     heights : ndarray
         Heights (ft), one or the ``--altitude`` range.
     axes : tuple of ranges.Axis
-        Every swept quantity: the ``--set`` keys, ``--altitude``, the trim quantities and ``--x-cm``.
+        Every swept quantity: the ``--set`` keys, ``--altitude``, ``--load-factor``, the trim quantities
+        and ``--x-cm``.
     total : int
         Rows of the run.
     """
@@ -223,7 +261,10 @@ class Conditions:
     total: int
 
     def chunks(self, size: int) -> Iterator[ranges.Chunk]:
-        """The conditions in batches of at most `size`: variants slowest, then heights, then the grid's order."""
+        """The conditions in batches of at most `size`: variants slowest, then heights, then the grid's order.
+
+        For grids of one load factor (the commands other than ``trim`` take no ``--load-factor`` list)."""
+        assert self.grid.load_factors is None, "chunks() covers one load factor"
         trim_values = ranges.grid_values(self.grid.axes)
         height_swept = any(a.key == "h_ft" for a in self.axes)
         for ac, one in zip(self.variants.aircraft, self.variants.sets):
@@ -252,8 +293,9 @@ def trim_conditions(ref: str, o: TrimOptions, sets: Sequence[str] | None, x_cm: 
                                     "0" if heights is not None else altitude, density)
     tg = trim_grid(variants.aircraft[0], o, x_cm if x_ranged else None)
     hs = heights.internal if heights is not None else np.array([variants.h_ft])
-    axes = (*variants.axes, *([heights] if heights is not None else []), *tg.axes)
-    total = len(variants.aircraft) * hs.size * tg.size
+    loads = [] if tg.load_factors is None else [tg.load_factors]
+    axes = (*variants.axes, *([heights] if heights is not None else []), *loads, *tg.axes)
+    total = len(variants.aircraft) * hs.size * len(tg.specs()) * tg.size
     ranges.check_size(total)
     return Conditions(variants, tg, hs, axes, total)
 
@@ -276,6 +318,8 @@ def grid_title(grid: TrimGrid, throttle_unit: str) -> str:
         kind = "level flight" if fixed["gamma"] == 0 else ("climb" if fixed["gamma"] > 0 else "descent")
     else:
         kind = "glide" if fixed.get("throttle") == 0.0 else "steady flight"
-    if spec.load_factor != 1.0:
+    if grid.load_factors is not None and grid.pull_up:
+        kind = "pull-up"
+    elif spec.load_factor != 1.0:
         kind, words = "pull-up", [f"n {spec.load_factor:g} g", *words]
     return f"{kind} trims" + (f" ({', '.join(words)})" if words else "")

@@ -4,7 +4,8 @@ One panel per quantity that changes over the range (the constant ones are named 
 title, not drawn), against the first swept quantity; every combination of the other swept
 quantities is one line (coloured in order, named in the legend). Points without a trim
 leave a gap. The file's limits of alpha, elevator and throttle are dotted, the outside
-shaded. matplotlib is imported only when the figure is drawn.
+shaded. Values are drawn in the units of the display (``--units``,
+:mod:`aerotool.output.units`). matplotlib is imported only when the figure is drawn.
 """
 
 from __future__ import annotations
@@ -16,7 +17,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from aerotool.output import units
 from aerotool.output.figures import figure_bytes, new_figure, style_axes
+from aerotool.output.trim_view import shown_values
 
 MAX_LINES = 12
 """Most lines (combinations of the other swept quantities) a panel draws; more are thinned evenly."""
@@ -32,18 +35,22 @@ class TrimCurves:
     ----------
     title : str
     x_key, x_label : str
-        The first swept quantity (row key) and its axis label.
+        The first swept quantity (row key) and its axis label (in the units of the display).
     groups : ndarray of str
         Per row, the values of the other swept quantities in words ("" with one swept quantity).
     values : dict
         Row key -> ndarray per row (``alpha_deg``, ``elevator_deg``, ``throttle``, ``L_over_D``,
-        ``V_ft_s``, ``gamma_deg`` and the x key), NaN where there is no trim.
+        ``V_ft_s``, ``gamma_deg`` and the x key), NaN where there is no trim; in the key's
+        unit (``V_ft_s`` in ft/s): the figure shows them in the units of the display.
     solved : ndarray of bool
     limits : dict
         Row key -> (low, high) of the file's limits in the key's unit.
     throttle_label : str
+        The throttle axis label (in the units of the display: ``power required [kW]``).
     given : tuple of str
         Row keys given (not swept) and named in the title: not drawn, not named again.
+    throttle_unit : str or None
+        The aircraft's throttle unit (``hp`` for engine power), for the throttle's values.
     """
 
     title: str
@@ -55,14 +62,30 @@ class TrimCurves:
     limits: dict[str, tuple[float, float]]
     throttle_label: str
     given: tuple[str, ...] = ()
+    throttle_unit: str | None = None
 
 
 _LABELS = {"alpha_deg": "trim angle of attack alpha [deg]", "elevator_deg": "trim elevator [deg]",
-           "L_over_D": "lift-to-drag ratio L/D [-]", "V_ft_s": "airspeed V [ft/s]",
+           "L_over_D": "lift-to-drag ratio L/D [-]", "V_ft_s": "airspeed V [{speed}]",
            "gamma_deg": "flight-path angle gamma [deg]"}
 _ORDER = ("alpha_deg", "elevator_deg", "throttle", "L_over_D", "V_ft_s", "gamma_deg")
-_SHORT = {"alpha_deg": ("alpha", "deg"), "elevator_deg": ("elevator", "deg"), "throttle": ("throttle", ""),
-          "L_over_D": ("L/D", ""), "V_ft_s": ("V", "ft/s"), "gamma_deg": ("gamma", "deg")}
+_SHORT = {"alpha_deg": ("alpha", "deg"), "elevator_deg": ("elevator", "deg"), "throttle": ("throttle", "{throttle}"),
+          "L_over_D": ("L/D", ""), "V_ft_s": ("V", "{speed}"), "gamma_deg": ("gamma", "deg")}
+
+
+def _unit_names(c: TrimCurves) -> dict[str, str]:
+    """The unit texts of the labels in the units of the display (a throttle fraction has none)."""
+    return {"speed": units.unit("speed"), "throttle": units.unit("power") if c.throttle_unit == "hp" else ""}
+
+
+def displayed(c: TrimCurves) -> TrimCurves:
+    """`c` with its values and limits in the units of the display (what the figure draws)."""
+    from dataclasses import replace
+
+    values = {k: np.asarray(shown_values(k, v, c.throttle_unit), dtype=float) for k, v in c.values.items()}
+    limits = {k: (float(shown_values(k, lo, c.throttle_unit)), float(shown_values(k, hi, c.throttle_unit)))
+              for k, (lo, hi) in c.limits.items()}
+    return replace(c, values=values, limits=limits)
 
 
 def _constant(y: NDArray) -> float | None:
@@ -77,12 +100,14 @@ def _constant(y: NDArray) -> float | None:
 def _panels(c: TrimCurves) -> tuple[list[str], list[str]]:
     """The quantities drawn (at most four, in :data:`_ORDER`, not the x quantity) and the constant ones in words."""
     drawn, constant = [], []
+    names = _unit_names(c)
     for key in _ORDER:
         if key == c.x_key or key not in c.values or key in c.given:
             continue
         value = _constant(c.values[key])
         if value is not None:
             name, unit = _SHORT[key]
+            unit = unit.format(**names)
             constant.append(f"{name} = {value:.4g}{' ' + unit if unit else ''}")
         elif np.isfinite(c.values[key]).any():
             drawn.append(key)
@@ -103,7 +128,7 @@ def _panel(ax: Any, c: TrimCurves, key: str, shown: Sequence[str]) -> bool:
     (True when a limit is in view)."""
     x = c.values[c.x_key]
     y = c.values[key]
-    label = c.throttle_label if key == "throttle" else _LABELS[key]
+    label = c.throttle_label if key == "throttle" else _LABELS[key].format(**_unit_names(c))
     style_axes(ax, "", c.x_label, label)
     colours = [f"C{i % 10}" for i in range(len(shown))] if len(shown) <= 10 else \
         [_viridis(i / max(len(shown) - 1, 1)) for i in range(len(shown))]
@@ -135,7 +160,8 @@ def _viridis(t: float) -> Any:
 
 
 def build_trim_figure(c: TrimCurves) -> Any:
-    """The curves as a matplotlib Figure (see :func:`render_trim_figure`)."""
+    """The curves as a matplotlib Figure (see :func:`render_trim_figure`), in the units of the display."""
+    c = displayed(c)
     drawn, constant = _panels(c)
     ncols = 1 if len(drawn) <= 1 else 2
     nrows = max(1, -(-len(drawn) // ncols))

@@ -173,7 +173,8 @@ def test_single_value_with_csv_is_one_row() -> None:
     assert r.exit_code == 0
     rows = list(csv.DictReader(io.StringIO(r.stdout)))
     ref = json.loads(single("cessna182", "--throttle", "100").stdout)
-    assert len(rows) == 1 and float(rows[0]["alpha_deg"]) == ref["alpha_deg"]
+    # full precision: the single trim and the batch agree to the last bit or two
+    assert len(rows) == 1 and float(rows[0]["alpha_deg"]) == pytest.approx(ref["alpha_deg"], rel=1e-15, abs=0)
 
 
 @pytest.mark.parametrize("args", [
@@ -207,3 +208,19 @@ def test_bad_ranges_exit_2_with_one_line(args: list[str], tmp_path: Path) -> Non
 def test_a_bad_set_value_names_its_set() -> None:
     r = run("cessna182", "--speed", "150", "--set", "mass.weight=2000,-5")
     assert r.exit_code == 2 and "--set mass.weight=-5" in r.stderr and "positive" in r.stderr
+
+
+def test_streamed_bytes_are_the_json_rows_written_one_by_one() -> None:
+    """--csv and --jsonl (written from columns) are the --json rows put through the row-at-a-time writers."""
+    from aerotool.output.rows import csv_lines, jsonl_lines
+    from aerotool.output.trim_view import csv_columns, csv_record
+
+    args = ["transport", "--throttle", "0.1:0.5:0.1", "--x-cm", "-0.25,0", "--set", "aero.CM_q=-10,-20"]
+    _, rows = rows_of(*args)
+    assert {r["solved"] for r in rows} == {True, False} and any(r["other_solutions"] for r in rows)
+    assert any(r["warnings"] for r in rows)
+    out = run(*args, "--csv", "-")
+    assert out.exit_code == 0, out.stderr
+    assert out.stdout_bytes == csv_lines(csv_columns(["aero.CM_q"]), [], header=True) + csv_lines(
+        csv_columns(["aero.CM_q"]), [csv_record(r) for r in rows])
+    assert run(*args, "--jsonl", "-").stdout_bytes == jsonl_lines(rows)
