@@ -164,9 +164,10 @@ AlphaRangeOpt = Annotated[
 ]
 LoadFactorOpt = Annotated[
     Optional[str],
-    typer.Option("--load-factor", metavar="N",
+    typer.Option("--load-factor", metavar="N|LIST|START:STOP:STEP",
                  help="A steady pull-up at the bottom of the manoeuvre: load factor N in g (gamma 0, pitch rate "
-                      "q = (N-1) g/V); reports the elevator per g. Default 1: steady flight."),
+                      "q = (N-1) g/V); reports the elevator per g. A list or range gives one row per value. "
+                      "Default 1: steady flight."),
 ]
 GlideOpt = Annotated[bool, typer.Option("--glide", help="Gliding trim: throttle 0, elevator fixed (4.18).")]
 

@@ -254,8 +254,10 @@ def _warn_once(variants: Sequence[Aircraft], first: Aircraft) -> None:
 
 def row_label(values: dict[str, float]) -> str:
     """The values that made a row, for messages: ``V_ft_s=120 mass.weight=2200`` (``V_m_s=36.58`` in SI units)."""
-    from aerotool.output.units import column, key_factor
+    from aerotool.output.units import column, is_si, key_factor
 
+    if not is_si():
+        return " ".join(f"{k}={v:.6g}" for k, v in values.items())
     return " ".join(f"{column(k)[0]}={v * key_factor(k):.6g}" for k, v in values.items())
 
 
