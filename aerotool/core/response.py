@@ -278,7 +278,7 @@ def model_states(output_name: str, atmosphere: str) -> tuple[str, ...]:
 
 
 def output_row(model: LinearModel, output_name: str, g_ft_s2: float) -> tuple[NDArray, NDArray]:
-    """C row (n,) and D row (2,) of `output_name` in internal units (rad, rad/s, ft/s, ft, g).
+    """C row (n,) and D row (one per input) of `output_name` in internal units (rad, rad/s, ft/s, ft, g).
 
     `model` must be in radians; nz uses the derivation in the module notes.
     """
@@ -295,9 +295,9 @@ def output_row(model: LinearModel, output_name: str, g_ft_s2: float) -> tuple[ND
     if output_name in ("V", "alpha", "theta", "q", "h"):
         if output_name not in states:
             raise ParameterError("output_name", f"the model has no state {output_name}")
-        return e(output_name), np.zeros(2)
+        return e(output_name), np.zeros(model.B.shape[1])
     if output_name == "gamma":
-        return e("theta") - e("alpha"), np.zeros(2)
+        return e("theta") - e("alpha"), np.zeros(model.B.shape[1])
     if output_name == "nz":
         p = model.trim.solution
         k = p.V_ft_s / g_ft_s2

@@ -332,7 +332,7 @@ def csv_text(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
     writer = csv.writer(buf, lineterminator="\n")
     names, factors = units.columns(list(header))
     writer.writerow(names)
-    if any(f != 1.0 for f in factors):
+    if units.is_si():
         rows = ([units.cell(v, f) for v, f in zip(row, factors)] for row in rows)
     for row in rows:
         writer.writerow([_csv_field(v) for v in row])

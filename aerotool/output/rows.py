@@ -120,7 +120,7 @@ def csv_lines(columns: Sequence[str], records: Sequence[dict[str, Any]], header:
     names, factors = units.columns(list(columns))
     if header:
         writer.writerow(names)
-    if any(f != 1.0 for f in factors):
+    if units.is_si():
         scaled = [(c, f) for c, f in zip(columns, factors)]
         for r in records:
             writer.writerow([csv_field(units.cell(r.get(c), f)) for c, f in scaled])

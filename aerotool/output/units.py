@@ -294,8 +294,12 @@ def columns(names: list[str] | tuple[str, ...]) -> tuple[list[str], list[float]]
 
 
 def cell(v: Any, factor: float) -> Any:
-    """A CSV cell scaled by its column's `factor` (text, booleans and empty cells as they are)."""
-    if factor == 1.0 or v is None or isinstance(v, (bool, str)) or type(v).__name__ == "bool_":
+    """A CSV cell in the units shown: a number scaled by its column's `factor`, a text reworded (:func:`words`)."""
+    if isinstance(v, str):
+        return words(v)
+    if isinstance(v, (list, tuple)) and all(isinstance(x, str) for x in v):
+        return [words(x) for x in v]
+    if factor == 1.0 or v is None or isinstance(v, bool) or type(v).__name__ == "bool_":
         return v
     return float(v) * factor if isinstance(v, (int, float)) or _is_numpy_number(v) else v
 
@@ -321,6 +325,8 @@ _SPAN = re.compile(rf"(?:(?P<open>\[){_START}(?P<low>{_NUMBER})(?P<join>, )(?P<n
                    rf"|{_START}(?P<low2>{_NUMBER})(?P<join2>\.\.| \.\. | to | and )(?P<num2>{_NUMBER}))"
                    rf"(?P<sep> ?){_UNIT}")
 """Two numbers sharing one unit: ``60 to 120 ft/s``, ``[0, 230] hp``, ``20..150 lb/ft^2``."""
+_PER = re.compile(rf"{_START}(?P<num>{_NUMBER})(?P<mid> (?:[A-Za-z]+ )?per ){_UNIT}")
+"""A number per unit: ``0.0003 g per ft/s^2`` (divided by the unit's factor)."""
 _TEXT_KIND = dict(_TEXT_UNITS)
 
 
@@ -356,17 +362,28 @@ def _reworded_span(m: re.Match[str]) -> str:
     return f"{'[' + span + ']' if bracket else span}{m.group('sep')}{UNITS[_TEXT_KIND[unit_text]].si}"
 
 
+def _reworded_per(m: re.Match[str]) -> str:
+    quantity = UNITS[_TEXT_KIND[m.group("unit")]]
+    converted = _number_text(float(m.group("num")) / quantity.si_per_imperial, _significant(m.group("num")))
+    return f"{converted}{m.group('mid')}{quantity.si}"
+
+
 def words(text: str) -> str:
     """A message in the units shown: ``"V = 91.2 ft/s"`` becomes ``"V = 27.8 m/s"`` in SI units.
 
     Each number followed by an imperial unit is converted, keeping about as many
     significant digits as it was written with (at least three); two numbers sharing a unit
-    (``60 to 120 ft/s``, ``[0, 230] hp``) are both converted. Quoted input is left as typed.
+    (``60 to 120 ft/s``, ``[0, 230] hp``) are both converted, and a number per unit
+    (``0.0003 g per ft/s^2``) divided. Quoted input is left as typed.
     """
     if not is_si() or not text:
         return text
     parts = _QUOTED.split(text)  # quoted input ('-5 lb', as the user typed it) stays as written
-    return "".join(p if i % 2 else _TEXT.sub(_reworded, _SPAN.sub(_reworded_span, p)) for i, p in enumerate(parts))
+    return "".join(p if i % 2 else _reword(p) for i, p in enumerate(parts))
+
+
+def _reword(text: str) -> str:
+    return _TEXT.sub(_reworded, _SPAN.sub(_reworded_span, _PER.sub(_reworded_per, text)))
 
 
 _QUOTED = re.compile(r"((?<![A-Za-z0-9])'[^'\n]*'(?![A-Za-z0-9])|\"[^\"\n]*\")")

@@ -88,3 +88,12 @@ def test_help_has_examples() -> None:
     for command in ("response", "handling"):
         r = RUN.invoke(app, [command, "--help"], env={"COLUMNS": "120"})
         assert r.exit_code == 0 and "Examples" in r.stdout and f"aerotool {command} cessna182" in r.stdout
+
+
+@pytest.mark.parametrize("output", ["V", "alpha", "theta", "q", "gamma", "h"])
+def test_gust_input_to_every_output(output: str) -> None:
+    """A gust to any output (not only nz) is a transfer function, with a step response."""
+    result = RUN.invoke(app, [*BASE, "--input", "w_gust", "--output", output, "--step", "10ft/s", "--json"])
+    assert result.exit_code == 0, result.stderr
+    obj = json.loads(result.stdout)
+    assert obj["input"] == "w_gust" and obj["output"] == output

@@ -138,3 +138,12 @@ def test_every_command_takes_units() -> None:
         assert "--units" in result.stdout, name
     for sub in ("list", "show", "validate", "import-avl"):
         assert "--units" in run("aircraft", sub, "--help").stdout, sub
+
+
+def test_csv_reasons_are_reworded(tmp_path: Path) -> None:
+    path = tmp_path / "rows.csv"
+    result = run("linearize", "cessna182", "--throttle", "20,100", "--units", "si", "--csv", str(path))
+    assert result.exit_code == 0, result.stderr
+    rows = list(csv.DictReader(io.StringIO(path.read_text())))
+    reason = next(r["reason"] for r in rows if r["reason"])
+    assert "kW" in reason and "hp" not in reason and "ft/s" not in reason

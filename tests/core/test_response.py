@@ -204,3 +204,20 @@ def test_the_vertical_gust_step_gives_the_sharp_edged_gust_load_factor() -> None
     assert r.time.y[0] == pytest.approx(classic, rel=0.08)
     assert abs(r.tf.dc_gain) < 1e-9
     assert r.tf.input_unit == "ft/s" and any("CL_alphadot" in w for w in r.warnings)
+
+
+@pytest.mark.parametrize("gust", ["u_gust", "w_gust"])
+@pytest.mark.parametrize("output", ["V", "alpha", "theta", "q", "gamma"])
+def test_gust_inputs_to_every_output_against_the_state_space_formula(cessna: Aircraft, gust: str,
+                                                                      output: str) -> None:
+    """G(jw) = c (jw I - A)^-1 (b + jw b_rate), b and b_rate the B columns of the gust and of its rate (the
+    alpha-dot terms) in the model linearized with gust inputs."""
+    w = np.array([0.05, 0.7, 3.0])
+    r = response(cessna, LEVEL_100HP, 0.0, gust, output, bode_frequencies_rad_s=w)
+    model = linearize(cessna, LEVEL_100HP, 0.0, gust_inputs=True)
+    inputs = list(model.inputs)
+    b, b_rate = model.B[:, inputs.index(gust)], model.B[:, inputs.index(f"{gust}_rate")]  # per ft/s, ft/s^2
+    G = np.array([hand_row(output) @ np.linalg.solve(1j * wk * np.eye(4) - model.A, b + 1j * wk * b_rate)
+                  for wk in w])
+    assert r.bode is not None
+    assert r.bode.magnitude_db == pytest.approx(20 * np.log10(np.abs(G)), abs=1e-9)

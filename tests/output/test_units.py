@@ -122,6 +122,8 @@ def test_set_keys_are_named_per_run() -> None:
     ("cessna182, 3 ft", f"cessna182, {3 * FT:.3g} m"),
     ("alpha = 5, 100 ft", f"alpha = 5, {100 * FT:.3g} m"),
     ("at x1.5 ft", "at x1.5 ft"),
+    ("(0.000322 g per ft/s^2 of w_gust rate)", f"({0.000322 / FT:.3g} g per m/s^2 of w_gust rate)"),
+    ("3.2 per ft", f"{3.2 / FT:.3g} per m"),
     ("mass.weight: expected a positive weight, got '-5 lb'", "mass.weight: expected a positive weight, got '-5 lb'"),
     ("AVL's run at 100 ft and 'x 3 ft'", f"AVL's run at {100 * FT:.3g} m and 'x 3 ft'"),
     ('--speed: got "-5ft/s" at 10 ft/s', f'--speed: got "-5ft/s" at {10 * FT:.3g} m/s'),
@@ -163,3 +165,12 @@ def test_file_texts_are_quoted_as_written() -> None:
     got = units.record({"description": "stalls at 95 ft/s", "warnings": ["stalls at 95 ft/s"]})
     assert got["description"] == "stalls at 95 ft/s"
     assert got["warnings"] == [f"stalls at {95 * FT:.3g} m/s"]
+
+
+def test_csv_text_cells_are_reworded() -> None:
+    units.use("si")
+    assert units.cell("at 100 ft/s", 1.0) == f"at {100 * FT:.3g} m/s"
+    assert units.cell(["at 100 ft/s", "ok"], 1.0) == [f"at {100 * FT:.3g} m/s", "ok"]
+    assert units.cell(True, FT) is True
+    units.use("imperial")
+    assert units.cell("at 100 ft/s", 1.0) == "at 100 ft/s"
