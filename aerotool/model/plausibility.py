@@ -66,19 +66,22 @@ def density_refusal(text: str, density_slug_ft3: float) -> str | None:
     """Why a file's density is refused (denser than any air), or None.
 
     >>> density_refusal("1.225", 1.225)
-    '1.225 slug/ft^3 is 515x sea-level air (bare numbers are slug/ft^3); did you mean 1.225 kg/m^3?'
+    "'1.225' (read as 1.225 slug/ft^3) is 515x sea-level air (bare numbers are slug/ft^3); did you mean '1.225 kg/m^3'?"
+
+    What was written is quoted, so that it reads the same in any display units.
     """
     if not density_slug_ft3 > MAX_DENSITY_SLUG_FT3:
         return None
     ratio = density_slug_ft3 / SEA_LEVEL_DENSITY_SLUG_FT3
-    shown = f"{density_slug_ft3:.6g} slug/ft^3" if _is_bare(text) else f"{excerpt(text.strip())}"
+    shown = (f"{excerpt(text.strip())} (read as {density_slug_ft3:.6g} slug/ft^3)" if _is_bare(text)
+             else excerpt(text.strip()))
     message = f"{shown} is {ratio:.0f}x sea-level air"
     number = _number(text)
     if _is_bare(text):
         message += " (bare numbers are slug/ft^3)"
     if number is not None and "kg" not in text and 0 < number * _KG_M3 <= MAX_DENSITY_SLUG_FT3:
-        return f"{message}; did you mean {number:g} kg/m^3?"
-    return f"{message}; nothing flies in air that dense (sea level: 2.377e-3 slug/ft^3, 1.225 kg/m^3)"
+        return f"{message}; did you mean '{number:g} kg/m^3'?"
+    return f"{message}; nothing flies in air that dense (sea level: 2.377e-3 slug/ft^3)"
 
 
 def angle_refusal(text: str, angle_rad: float) -> str | None:
@@ -124,8 +127,9 @@ def _gravity_warning(ac: Aircraft) -> str | None:
         return None
     message = f"environment.gravity: {g:g} ft/s^2 is {g / 32.174:.2g} g (bare numbers are ft/s^2)"
     if low <= g * FT_PER_M <= high:
-        return f"{message}; did you mean {g:g} m/s^2?"
-    return f"{message}; Earth's is 32.2 ft/s^2 (9.81 m/s^2)"
+        return f"environment.gravity: '{g:g}' (read as {g:g} ft/s^2) is {g / 32.174:.2g} g (bare numbers are " \
+               f"ft/s^2); did you mean '{g:g} m/s^2'?"
+    return f"{message}; Earth's is 32.2 ft/s^2"
 
 
 def _size_warnings(ac: Aircraft) -> list[str]:
@@ -166,7 +170,7 @@ def plausibility_warnings(aircraft: Aircraft) -> list[str]:
     >>> plausibility_warnings(load_aircraft("cessna182"))
     []
     >>> plausibility_warnings(load_aircraft("cessna182", ["environment.gravity=9.81"]))
-    ['environment.gravity: 9.81 ft/s^2 is 0.3 g (bare numbers are ft/s^2); did you mean 9.81 m/s^2?']
+    ["environment.gravity: '9.81' (read as 9.81 ft/s^2) is 0.3 g (bare numbers are ft/s^2); did you mean '9.81 m/s^2'?"]
     """
     found: list[str | None] = [_density_warning(aircraft), _gravity_warning(aircraft)]
     found.append(_angle_warning("propulsion.thrust_angle", aircraft.propulsion.thrust_angle_rad))

@@ -40,7 +40,7 @@ def one_error_line(args: list[str]) -> str:
      "--x-cm"),
     (["simulate", "transport", "--pivot", "--speed", "400", "--rate0", "1e308"], "--rate0"),
     (["trim", "cessna182", "--throttle", "100", "--density", "1e6"], "nothing flies in air that dense"),
-    (["trim", "cessna182", "--throttle", "100", "--density", "1.225"], "did you mean 1.225 kg/m^3"),
+    (["trim", "cessna182", "--throttle", "100", "--density", "1.225"], "did you mean '1.225 kg/m^3'"),
     (["coeffs", "cessna182", "--alpha", "1e308", "--json"], "within +-180 deg"),
     (["coeffs", "cessna182", "--alpha", "0:1e6:1"], "within +-180 deg"),
 ])

@@ -147,3 +147,10 @@ def test_csv_reasons_are_reworded(tmp_path: Path) -> None:
     rows = list(csv.DictReader(io.StringIO(path.read_text())))
     reason = next(r["reason"] for r in rows if r["reason"])
     assert "kW" in reason and "hp" not in reason and "ft/s" not in reason
+
+
+def test_a_unit_slip_hint_quotes_what_was_written() -> None:
+    result = run("trim", "cessna182", "--throttle", "100", "--density", "1.225", "--units", "si")
+    assert result.exit_code == 2
+    assert "'1.225'" in result.stderr and "did you mean '1.225 kg/m^3'?" in result.stderr
+    assert f"read as {1.225 * SLUG / FT**3:.4g} kg/m^3" in result.stderr

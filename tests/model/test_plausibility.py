@@ -40,7 +40,7 @@ def test_bare_si_density_is_refused_with_the_likely_unit() -> None:
     message = str(info.value)
     assert "environment.density" in message
     assert "515x sea-level air" in message  # 1.225 / 2.377e-3 = 515.4
-    assert "did you mean 1.225 kg/m^3?" in message
+    assert "did you mean '1.225 kg/m^3'?" in message
 
 
 def test_density_with_unit_that_is_too_dense() -> None:
@@ -55,7 +55,7 @@ def test_the_same_density_in_kg_m3_loads_without_warning() -> None:
 
 
 @pytest.mark.parametrize(("assignment", "words"), [
-    ("environment.gravity=9.81", ("environment.gravity", "0.3 g", "did you mean 9.81 m/s^2?")),  # 9.81/32.174
+    ("environment.gravity=9.81", ("environment.gravity", "0.3 g", "did you mean '9.81 m/s^2'?")),  # 9.81/32.174
     ("environment.gravity=320", ("environment.gravity", "9.9 g", "32.2 ft/s^2")),
     ("propulsion.thrust_angle=2", ("propulsion.thrust_angle", "115 deg", "did you mean 2 deg")),  # 2 x 57.296
     ("limits.alpha=[-0.1, 2.5]", ("limits.alpha", "143 deg")),  # 2.5 x 57.296 = 143.2
@@ -92,7 +92,7 @@ def test_validate_prints_warnings_and_exits_0(tmp_path: Path) -> None:
     assert result.exit_code == 0, result.stderr
     lines = result.stderr.splitlines()
     assert lines[0] == f"aerotool: {path}: valid (Minimal test aircraft)"
-    assert lines[1].startswith(f"aerotool: warning: {path}: environment.gravity: 9.81 ft/s^2")
+    assert lines[1].startswith(f"aerotool: warning: {path}: environment.gravity: '9.81' (read as 9.81 ft/s^2)")
     assert len(lines) == 2
 
 

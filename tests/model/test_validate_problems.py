@@ -74,7 +74,7 @@ def test_the_messages_say_what_was_expected(tmp_path: Path) -> None:
     path.write_text(PLANTED, encoding="utf-8")
     text = CliRunner().invoke(app, ["aircraft", "validate", str(path)]).stderr
     for words in ("must be positive", "did you mean 'x_cm'", "'ft' is not an area", "expected a plain number",
-                  "must not be negative", "must be at most 1", "229 deg", "did you mean 1.225 kg/m^3",
+                  "must not be negative", "must be at most 1", "229 deg", "did you mean '1.225 kg/m^3'",
                   "-286 deg"):
         assert words in text, words
 
