@@ -99,7 +99,7 @@ def curve_label(record: dict[str, Any], swept: list[tuple[str, str]]) -> str:
     for key, header in swept:
         name, _, unit = header.partition("\n[")
         unit = unit.rstrip("]")
-        parts.append(f"{name} {float(record[key]) * key_factor(key):.4g}{' ' + unit if unit else ''}")
+        parts.append(f"{name} {float(record[key]) * key_factor(key):.6g}{' ' + unit if unit else ''}")
     return ", ".join(parts)
 
 

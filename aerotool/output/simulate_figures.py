@@ -249,8 +249,18 @@ def pivot_figure(r: PivotRun, fmt: str = "png") -> bytes:
 
 
 def _legend(values: dict[str, float]) -> str:
-    """A flight's legend entry: ``x_cm = 0.05, V_ft_s = 150`` (SI keys and values in SI units)."""
-    return ", ".join("{} = {:.4g}".format(*key_value(k, v)) for k, v in values.items())
+    """A flight's legend entry: ``x_cm = 0.05, V_ft_s = 150``, ``mass.weight = 8896.44 N`` (SI keys and values in SI
+    units; a ``--set`` key with its unit, to enough digits to tell neighbouring values apart)."""
+    from aerotool.output.units import key_unit
+
+    def entry(k: str, v: float) -> str:
+        name, shown = key_value(k, v)
+        if "." not in k:
+            return f"{name} = {shown:.4g}"
+        unit = key_unit(k, "")
+        return f"{name} = {shown:.6g}{' ' + unit if unit else ''}"
+
+    return ", ".join(entry(k, v) for k, v in values.items())
 
 
 def _pivot_label(r: PivotRun, i: int, x: float) -> str:

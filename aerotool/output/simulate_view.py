@@ -546,12 +546,18 @@ def air_text(tr: Trajectory) -> str:
         parts.append(f"shear {w.shear_1_s * 1000:.4g} {units.unit('speed')} per 1000 {units.unit('length')}")
     for g in field.gusts:
         axis = "vertical (up +)" if g.axis == "w" else "horizontal (headwind +)"
-        parts.append(f"1-cos {axis} gust {g.amplitude_ft_s:.3g} ft/s at {g.start_s:g} s for {g.duration_s:.3g} s")
+        parts.append(f"1-cos {axis} gust {_speed(g.amplitude_ft_s)} at {g.start_s:g} s for {g.duration_s:.3g} s")
     series = field.turbulence
     if series is not None:
         par = series.parameters
         level = series.turbulence.intensity or "given sigma"
-        parts.append(f"Dryden turbulence ({level}, MIL-F-8785C): sigma_u {par.sigma_u_ft_s:.3g} ft/s, sigma_w "
-                     f"{par.sigma_w_ft_s:.3g} ft/s, L_u {par.L_u_ft:.4g} ft, L_w {par.L_w_ft:.4g} ft, "
-                     f"seed {series.seed}")
+        length = units.unit("length")
+        parts.append(f"Dryden turbulence ({level}, MIL-F-8785C): sigma_u {_speed(par.sigma_u_ft_s)}, sigma_w "
+                     f"{_speed(par.sigma_w_ft_s)}, L_u {units.value(par.L_u_ft, 'length'):.4g} {length}, L_w "
+                     f"{units.value(par.L_w_ft, 'length'):.4g} {length}, seed {series.seed}")
     return units.words("; ".join(parts))
+
+
+def _speed(V_ft_s: float) -> str:
+    """A speed in the units shown, to three digits (formatted once, not rounded then converted)."""
+    return f"{units.value(V_ft_s, 'speed'):.3g} {units.unit('speed')}"

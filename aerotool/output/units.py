@@ -126,12 +126,10 @@ def use_key(key: str, length_power: int, mass_power: int, imperial_label: str) -
 
 def key_unit(key: str, imperial_label: str) -> str:
     """The label of a result key's unit in the units shown (a ``--set`` key's, or `imperial_label` reworded)."""
-    if not is_si():
-        return imperial_label
     named = _NAMED_KEYS.get(key)
     if named is not None:
-        return named[2]
-    return _SI_LABELS.get(imperial_label, imperial_label)
+        return named[2] if is_si() else named[1]
+    return _SI_LABELS.get(imperial_label, imperial_label) if is_si() else imperial_label
 
 
 def use_throttle(throttle_unit: str | None) -> None:

@@ -105,3 +105,16 @@ def test_the_batch_and_pivot_figures_in_si_units() -> None:
     finally:
         sf.figure_bytes = original  # type: ignore[assignment]
         pyplot.close("all")
+
+
+def test_legend_of_a_swept_file_key_has_its_unit_and_digits() -> None:
+    from aerotool.output import units
+    from aerotool.output.simulate_figures import _legend
+
+    units.use("si")
+    units.use_key("mass.weight", 1, 1, "lb")
+    assert _legend({"mass.weight": 2600.0}) == f"mass.weight = {2600 * 4.4482216152605:.6g} N"
+    assert _legend({"mass.weight": 2601.0}) != _legend({"mass.weight": 2600.0})
+    units.use("imperial")
+    units.use_key("mass.weight", 1, 1, "lb")
+    assert _legend({"mass.weight": 2600.0, "x_cm": 0.05}) == "mass.weight = 2600 lb, x_cm = 0.05"
