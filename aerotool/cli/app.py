@@ -103,6 +103,12 @@ class _Boundary(TyperGroup):
             raise typer.Exit(code) from None
         except _CLICK_FLOW:
             raise
+        except BrokenPipeError:  # the reader went away while click wrote (a subcommand's --help | head)
+            from aerotool.output.console import _silence_stdout
+
+            _silence_stdout()
+            error("cannot write the results: standard output was closed by the reader")
+            raise typer.Exit(1) from None
         except Exception as exc:  # a bug: one line, not a traceback (unless asked for)
             import os
 

@@ -57,3 +57,19 @@ def test_zsh_completion() -> None:
     env = {"_AEROTOOL_COMPLETE": "complete_zsh", "_TYPER_COMPLETE_ARGS": "aerotool sweep"}
     result = CliRunner().invoke(app, [], env=env, prog_name="aerotool")
     assert result.exit_code == 0 and "sweep-cm" in result.stdout
+
+
+def test_help_into_a_closed_pipe_is_not_an_internal_error() -> None:
+    import os
+    import subprocess
+    import sys
+
+    read_end, write_end = os.pipe()
+    os.close(read_end)  # the reader is gone before anything is written
+    try:
+        done = subprocess.run([sys.executable, "-m", "aerotool", "simulate", "--help"], stdout=write_end,
+                              stderr=subprocess.PIPE, text=True, timeout=60)
+    finally:
+        os.close(write_end)
+    assert "internal error" not in done.stderr
+    assert done.returncode == 1
