@@ -120,7 +120,7 @@ _VALUE_LINE = re.compile(r"^(?P<key>  [A-Za-z_]+: )(?P<num>[-+0-9.eE]+) (?P<unit
 
 def _in_si(text: str) -> str:
     """The aircraft file with its values in SI units (``weight: 10675.73 N``); comments, AVL's own values, stay."""
-    from aerotool.model.aircraft_writer import COMMENT_COLUMN, number
+    from aerotool.model.aircraft_writer import COMMENT_COLUMN
     from aerotool.output import units
 
     lines = []
@@ -129,7 +129,7 @@ def _in_si(text: str) -> str:
         if m is not None:
             si, quantity = _SI_UNITS[m["unit"]]
             factor = units.UNITS[quantity].si_per_imperial if quantity else units.N_PER_LB / units.M_PER_FT
-            line = f"{m['key']}{number(float(m['num']) * factor)} {si}"
+            line = f"{m['key']}{float(m['num']) * factor:.15g} {si}"  # 15 digits: reloads to the value as given
             if m["comment"]:
                 line = f"{line.ljust(COMMENT_COLUMN - 1)} {m['comment']}"
         lines.append(line)

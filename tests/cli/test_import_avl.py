@@ -254,14 +254,14 @@ def test_si_writes_the_values_in_si_and_loads_to_the_same_aircraft(tmp_path: Pat
     assert result.exit_code == 0, result.stderr
     text = si_out.read_text()
     cref = 1.49 * (M_PER_FT if length_unit == "ft" else 1.0)
-    for line in (f"weight: {2400 * LBF:.10g} N", f"pitch_inertia: {1300 * LBF * M_PER_FT:.10g} kg*m^2",
+    for line in (f"weight: {2400 * LBF:.15g} N", f"pitch_inertia: {1300 * LBF * M_PER_FT:.15g} kg*m^2",
                  f"chord: {cref:.10g} m", "static_thrust: 0 N", "thrust_slope: 0 N*s/m"):
         assert line in text, line
     assert not [line for line in text.splitlines() if not line.lstrip().startswith("#")
                 and re.search(r": [-0-9.e+]+ (lb|ft|slug)", line)]
     imperial, si = load_aircraft(str(imperial_out)), load_aircraft(str(si_out))
-    assert si.weight_lb == pytest.approx(imperial.weight_lb, rel=1e-9)
-    assert si.pitch_inertia_slug_ft2 == pytest.approx(imperial.pitch_inertia_slug_ft2, rel=1e-9)
+    assert si.weight_lb == pytest.approx(imperial.weight_lb, rel=1e-14)
+    assert si.pitch_inertia_slug_ft2 == pytest.approx(imperial.pitch_inertia_slug_ft2, rel=1e-14)
     assert si.wing_area_ft2 == pytest.approx(imperial.wing_area_ft2, rel=1e-9)
     assert si.chord_ft == pytest.approx(imperial.chord_ft, rel=1e-9)
     assert si.aero == imperial.aero and si.x_cm == imperial.x_cm and si.propulsion == imperial.propulsion
