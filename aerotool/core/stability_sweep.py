@@ -6,13 +6,18 @@ is taken about the trim and its eigenvalues are computed, all points at once:
 cg is an array argument of the dynamics) and one stacked eigenvalue solve. Where the
 largest real part changes sign between neighbouring points, :func:`stability_sweep`
 locates the crossing by bisection (all brackets together), re-trimming at each midpoint.
+
+A long sweep can be taken in chunks: :func:`point_stability` per chunk of trims (the
+per-position part), then :func:`dynamic_boundaries` once on every position's largest real
+part (kept as one array), and :func:`join_stability` if the chunks are wanted together.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Literal, Protocol
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from typing import Any, Literal, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -137,6 +142,17 @@ class StabilitySweep:
     boundaries: tuple[StabilityBoundary, ...]
     boundary_x_cm: float
 
+    def take(self, rows: ArrayLike) -> StabilitySweep:
+        """The per-position arrays at the given rows only (indices or a boolean mask); the boundaries as they are."""
+        idx = np.asarray(rows)
+        idx = idx.astype(int) if idx.size == 0 else idx
+        return replace(self, **{name: getattr(self, name)[idx] for name in POINT_FIELDS})
+
+
+POINT_FIELDS = ("x_cm", "trimmed", "static_margin", "V_ft_s", "alpha_rad", "elevator_rad", "throttle", "eigenvalues",
+                "max_real_rad_s", "stable")
+"""The per-position arrays of a :class:`StabilitySweep`."""
+
 
 def trim_eigenvalues(ac: Aircraft, trims: SolvedTrims, h_ft: float = 0.0, exact_moment: bool = False,
                      ) -> NDArray[np.complex128]:
@@ -178,7 +194,9 @@ def trim_eigenvalues(ac: Aircraft, trims: SolvedTrims, h_ft: float = 0.0, exact_
                       axis=-1)
         A6, _ = jacobians(ac, x0, trims.elevator_rad[r], trims.throttle[r], exact_moment, x_cm=trims.x_cm[r])
         w = np.linalg.eigvals(A6[:, idx][:, :, idx])
-        eig[r] = -np.sort_complex(-w)  # decreasing real part
+        # decreasing real part; + 0j makes every zero +0.0: eigvals gives a real array when a batch has only real
+        # roots, and the sign of their zero imaginary parts would otherwise depend on the batch
+        eig[r] = -np.sort_complex(-w) + 0j
     return eig
 
 
@@ -315,20 +333,44 @@ def stability_sweep(
     damped, which a real-root test alone does not check; the bisection tests the largest
     real part of all roots, so an oscillatory crossing is found too.
     """
-    xs = np.atleast_1d(np.asarray(x_cm, dtype=float))
-    if xs.ndim != 1 or xs.size == 0 or not np.isfinite(xs).all():
-        raise ParameterError("x_cm", "expected one or more finite mass-centre positions")
+    xs = _positions(x_cm)
     if trims is None:
         trims = solve_batch(ac, spec, x_cm=xs, h_ft=h_ft)
     elif not np.array_equal(np.asarray(trims.x_cm, dtype=float), xs):
         raise ParameterError("trims", "the trims given were solved at other mass-centre positions than x_cm")
+    points = point_stability(ac, spec, trims, h_ft)
+    boundaries, boundary = dynamic_boundaries(ac, spec, xs, points.max_real_rad_s, h_ft, xtol, max_iter)
+    return replace(points, boundaries=boundaries, boundary_x_cm=boundary)
+
+
+def _positions(x_cm: ArrayLike) -> NDArray:
+    xs = np.atleast_1d(np.asarray(x_cm, dtype=float))
+    if xs.ndim != 1 or xs.size == 0 or not np.isfinite(xs).all():
+        raise ParameterError("x_cm", "expected one or more finite mass-centre positions")
+    return xs
+
+
+def point_stability(ac: Aircraft, spec: TrimSpec, trims: SolvedTrims, h_ft: float = 0.0) -> StabilitySweep:
+    """The per-position part of :func:`stability_sweep` on trims already solved: no boundaries searched.
+
+    Parameters
+    ----------
+    ac : Aircraft
+    spec : TrimSpec
+        What `trims` fixed.
+    trims : SolvedTrims
+        The trims at each position (a chunk of a sweep is fine).
+    h_ft : float
+
+    Returns
+    -------
+    StabilitySweep
+        With ``boundaries = ()`` and ``boundary_x_cm`` NaN; :func:`dynamic_boundaries` finds them.
+    """
+    xs = np.asarray(trims.x_cm, dtype=float)
     ok = np.asarray(trims.n_solutions) > 0
     eig = trim_eigenvalues(ac, trims, h_ft, spec.exact_moment)
     max_re = np.where(ok, eig[:, 0].real, np.nan)
-    br = _brackets(xs, max_re, ok)
-    _bisect(ac, spec, h_ft, br, xtol, max_iter)
-    boundaries = _boundaries(ac, spec, h_ft, br)
-    forward_stable = [b.x_cm for b in boundaries if b.stable_side == "forward"]
 
     def trimmed(values: NDArray) -> NDArray:
         return np.where(ok, values, np.nan)
@@ -340,5 +382,66 @@ def stability_sweep(
         V_ft_s=trimmed(trims.V_ft_s), alpha_rad=trimmed(trims.alpha_rad),
         elevator_rad=trimmed(trims.elevator_rad), throttle=trimmed(trims.throttle),
         eigenvalues=eig, max_real_rad_s=max_re, stable=ok & (np.nan_to_num(max_re, nan=1.0) < 0),
-        boundaries=boundaries, boundary_x_cm=max(forward_stable) if forward_stable else math.nan,
+        boundaries=(), boundary_x_cm=math.nan,
     )
+
+
+def dynamic_boundaries(
+    ac: Aircraft,
+    spec: TrimSpec,
+    x_cm: ArrayLike,
+    max_real_rad_s: ArrayLike,
+    h_ft: float = 0.0,
+    xtol: float = 1e-9,
+    max_iter: int = 60,
+) -> tuple[tuple[StabilityBoundary, ...], float]:
+    """Every crossing of the largest real part through 0 between neighbouring positions, and the boundary.
+
+    Parameters
+    ----------
+    ac, spec, h_ft, xtol, max_iter
+        As for :func:`stability_sweep`.
+    x_cm : array_like, shape (n,)
+        Every position of the sweep, any order.
+    max_real_rad_s : array_like, shape (n,)
+        The largest real part at each (NaN where no trim), as :func:`point_stability` gives it.
+
+    Returns
+    -------
+    boundaries : tuple of StabilityBoundary
+        Forward to aft, each located by bisection (re-trimming at the midpoints).
+    boundary_x_cm : float
+        The most forward crossing with the stable side forward; NaN if none.
+
+    Raises
+    ------
+    ParameterError
+        ``max_real_rad_s``: not one value per position.
+    """
+    xs = _positions(x_cm)
+    max_re = np.asarray(max_real_rad_s, dtype=float)
+    if max_re.shape != xs.shape:
+        raise ParameterError("max_real_rad_s", f"expected one value per position ({xs.size}), got {max_re.shape}")
+    br = _brackets(xs, max_re, np.isfinite(max_re))
+    _bisect(ac, spec, h_ft, br, xtol, max_iter)
+    boundaries = _boundaries(ac, spec, h_ft, br)
+    forward_stable = [b.x_cm for b in boundaries if b.stable_side == "forward"]
+    return boundaries, max(forward_stable) if forward_stable else math.nan
+
+
+def join_stability(parts: Sequence[StabilitySweep], boundaries: tuple[StabilityBoundary, ...] = (),
+                   boundary_x_cm: float = math.nan) -> StabilitySweep:
+    """Chunks of one stability sweep (:func:`point_stability` per chunk) as one, with its boundaries.
+
+    Raises
+    ------
+    ParameterError
+        ``parts``: empty, or chunks of different sweeps.
+    """
+    if not parts:
+        raise ParameterError("parts", "expected at least one chunk of a stability sweep")
+    first = parts[0]
+    if any((p.aircraft, p.spec, p.h_ft, p.x_np) != (first.aircraft, first.spec, first.h_ft, first.x_np) for p in parts):
+        raise ParameterError("parts", "expected chunks of one stability sweep (the same aircraft, trim and height)")
+    joined: dict[str, Any] = {name: np.concatenate([getattr(p, name) for p in parts]) for name in POINT_FIELDS}
+    return replace(first, **joined, boundaries=boundaries, boundary_x_cm=boundary_x_cm)

@@ -7,12 +7,17 @@ Two kinds of sweep, both one array computation over every x_cm:
   alpha_e = -(CM0 + CM_el el - CL(0, el) x) / (CM_alpha - CL_alpha x), singular at the
   neutral point x = x_np, where no trim exists.
 * full: the complete trim (4.17) of :func:`aerotool.core.trim.solve_batch` at each x_cm.
+
+A long sweep is computed a chunk of positions at a time (:func:`sweep_chunks`), so that
+memory stays flat in the number of points; :func:`join_sweeps` puts chunks back together
+and :meth:`CmSweep.take` picks rows. The numbers do not depend on the chunking.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Literal
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, replace
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -20,13 +25,17 @@ from numpy.typing import ArrayLike, NDArray
 from aerotool.core import aero as ae
 from aerotool.core.aircraft import Aircraft
 from aerotool.core.constants import DEG_PER_RAD
+from aerotool.core.errors import ParameterError
 from aerotool.core.progress import Progress
 from aerotool.core.stall import alpha_range
 from aerotool.core.trim import ALPHA_DOMAIN_RAD, solve_batch
 from aerotool.core.trim_spec import TrimSpec
 
 CHUNK = 2000
-"""Conditions solved per batch in a full sweep (progress is reported between chunks)."""
+"""Conditions solved per batch in a full sweep, and roots searched per batch in an exact static sweep
+(progress is reported between batches; the numbers do not depend on it)."""
+SWEEP_CHUNK = 10_000
+"""Positions per chunk of :func:`sweep_chunks` (what a caller streams at a time)."""
 
 SweepKind = Literal["static", "full"]
 """The notes' static trim (thrust moment 0, elevator fixed) or the complete trim (4.17)."""
@@ -86,13 +95,44 @@ class CmSweep:
         a = np.where(self.n_solutions > 0, self.alpha_rad, 0.0)
         return (self.n_solutions > 0) & ((a < self.alpha_limits_rad[0]) | (a > self.alpha_limits_rad[1]))
 
+    def take(self, rows: ArrayLike) -> CmSweep:
+        """The sweep at the given rows only (indices or a boolean mask), in that order."""
+        idx = np.asarray(rows)
+        idx = idx.astype(int) if idx.size == 0 else idx
+        return replace(self, **{name: getattr(self, name)[idx] for name in POINT_FIELDS})
+
+
+POINT_FIELDS = ("x_cm", "static_margin", "alpha_rad", "CL", "CD", "L_over_D", "V_ft_s", "gamma_rad", "elevator_rad",
+                "throttle", "n_solutions")
+"""The per-position arrays of a :class:`CmSweep` (the other fields describe the whole sweep)."""
+
+
+def join_sweeps(parts: Sequence[CmSweep]) -> CmSweep:
+    """Chunks of one sweep (same aircraft, kind and trim) as one sweep, positions in the order of `parts`.
+
+    Raises
+    ------
+    ParameterError
+        ``parts``: empty, or chunks of different sweeps.
+    """
+    if not parts:
+        raise ParameterError("parts", "expected at least one chunk of a sweep")
+    first = parts[0]
+    if any((p.aircraft, p.kind, p.spec, p.exact_moment) != (first.aircraft, first.kind, first.spec,
+                                                            first.exact_moment) for p in parts):
+        raise ParameterError("parts", "expected chunks of one sweep (the same aircraft, kind and trim)")
+    if len(parts) == 1:
+        return first
+    joined: dict[str, Any] = {name: np.concatenate([getattr(p, name) for p in parts]) for name in POINT_FIELDS}
+    return replace(first, **joined)
+
 
 def static_alpha_trim(ac: Aircraft, x_cm: NDArray, elevator_rad: float, exact: bool) -> tuple[NDArray, NDArray]:
     """alpha_e with CM(alpha_e, el) = 0 about each cm, and the number of roots in the domain.
 
     Approximate transfer: closed form (see module docstring). Exact transfer (3.17):
     roots bracketed on an alpha grid and refined by Newton's method with complex-step
-    slopes; the root of smallest |alpha| is kept.
+    slopes, :data:`CHUNK` positions at a time; the root of smallest |alpha| is kept.
     """
     a = ac.aero
     lo, hi = ALPHA_DOMAIN_RAD
@@ -103,6 +143,18 @@ def static_alpha_trim(ac: Aircraft, x_cm: NDArray, elevator_rad: float, exact: b
             alpha = -num / den
         ok = np.isfinite(alpha) & (alpha > lo) & (alpha < hi)
         return np.where(ok, alpha, np.nan), ok.astype(int)
+    alpha = np.empty(x_cm.size)
+    count = np.empty(x_cm.size, dtype=int)
+    for start in range(0, x_cm.size, CHUNK):
+        part = slice(start, start + CHUNK)
+        alpha[part], count[part] = _moment_roots(ac, x_cm[part], elevator_rad, exact)
+    return alpha, count
+
+
+def _moment_roots(ac: Aircraft, x_cm: NDArray, elevator_rad: float, exact: bool) -> tuple[NDArray, NDArray]:
+    """The root-finding of :func:`static_alpha_trim` for one batch of positions (a grid of 241 alphas each)."""
+    a = ac.aero
+    lo, hi = ALPHA_DOMAIN_RAD
     rng = alpha_range(a)  # a table has data over its own alpha range only
     grid = np.linspace(max(lo, rng[0]), min(hi, rng[1]), 241) if rng is not None else np.linspace(lo, hi, 241)
     cm = ae.moment_coefficient(a, grid[None, :], elevator_rad, x_cm[:, None], ac.z_cm, exact=exact)
@@ -191,3 +243,60 @@ def full_sweep(
         no_trim_reason=f"no {spec.describe()} equilibrium with alpha in the searched range",
         alpha_limits_rad=ac.limits.alpha_rad,
     )
+
+
+def cm_sweep(ac: Aircraft, x_cm: ArrayLike, spec: TrimSpec | None = None, h_ft: float = 0.0,
+             elevator_rad: float = 0.0, exact_moment: bool = False, progress: Progress | None = None) -> CmSweep:
+    """The full sweep of `spec` (:func:`full_sweep`) or, without one, the static sweep (:func:`static_sweep`).
+
+    `elevator_rad` and `exact_moment` are the static sweep's (a spec carries its own).
+    """
+    if spec is not None:
+        return full_sweep(ac, spec, x_cm, h_ft, progress)
+    result = static_sweep(ac, x_cm, elevator_rad, exact_moment)
+    if progress is not None:
+        progress(result.x_cm.size, result.x_cm.size)
+    return result
+
+
+def sweep_chunks(
+    ac: Aircraft,
+    x_cm: ArrayLike,
+    spec: TrimSpec | None = None,
+    h_ft: float = 0.0,
+    elevator_rad: float = 0.0,
+    exact_moment: bool = False,
+    chunk: int = SWEEP_CHUNK,
+    progress: Progress | None = None,
+) -> Iterator[CmSweep]:
+    """The sweep of :func:`cm_sweep`, `chunk` positions at a time (in the order given).
+
+    Parameters
+    ----------
+    ac, spec, h_ft, elevator_rad, exact_moment
+        As for :func:`cm_sweep`.
+    x_cm : array_like, shape (n,)
+        Every position of the sweep.
+    chunk : int
+        Positions per chunk yielded: memory stays flat in n. :func:`join_sweeps` of the
+        chunks is the one-chunk sweep, number for number.
+    progress : callable, optional
+        ``progress(done, n)``, positions of the whole sweep done.
+
+    Yields
+    ------
+    CmSweep
+        The sweep at ``x_cm[k * chunk : (k + 1) * chunk]``.
+
+    Raises
+    ------
+    ParameterError
+        ``chunk``: not a positive integer.
+    """
+    if not isinstance(chunk, (int, np.integer)) or isinstance(chunk, bool) or chunk < 1:
+        raise ParameterError("chunk", f"expected a positive number of positions per chunk, got {chunk!r}")
+    xs = np.atleast_1d(np.asarray(x_cm, dtype=float))
+    for start in range(0, xs.size, chunk):
+        part = xs[start:start + chunk]
+        tick = None if progress is None else (lambda d, _t, base=start: progress(base + d, xs.size))
+        yield cm_sweep(ac, part, spec, h_ft, elevator_rad, exact_moment, tick)

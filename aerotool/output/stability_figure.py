@@ -9,11 +9,13 @@ functions only (through :mod:`aerotool.output.figures`).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from aerotool.core.stability_sweep import StabilitySweep
+from aerotool.output import units
 from aerotool.output.figures import figure_bytes, new_figure, style_axes
 from aerotool.output.tables import fmt
 from aerotool.output.trim_words import fixed_words
@@ -97,44 +99,96 @@ def _boundaries(ax: Any, sweep: StabilitySweep, span: float) -> None:
                     xytext=(6, -6), textcoords="offset points", va="top", fontsize=9, color="0.2")
 
 
-def build_stability_figure(sweep: StabilitySweep, throttle_unit: str | None = None) -> Any:
+def _variant_lines(ax: Any, sweeps: Sequence[StabilitySweep], labels: Sequence[str]) -> None:
+    """Several variants: each one's curve and dynamic boundaries (solid) in its colour, the neutral points
+    dashed (grey when the variants share one, else in each one's colour)."""
+    from aerotool.output.sweep_view import variant_colours, variant_handles
+
+    colours = variant_colours(len(sweeps))
+    shared = len({s.x_np for s in sweeps}) == 1
+    names = []
+    for s, colour, label in zip(sweeps, colours, labels):
+        order = np.argsort(s.x_cm)
+        ax.plot(s.x_cm[order], np.where(s.trimmed[order], s.max_real_rad_s[order], np.nan), color=colour, lw=1.6,
+                zorder=4)
+        for b in s.boundaries:
+            ax.axvline(b.x_cm, color=colour, lw=1.8 if b.x_cm == s.boundary_x_cm else 0.9, zorder=2)
+        if not shared:
+            ax.axvline(s.x_np, color=colour, ls="--", lw=1.2, zorder=3)
+        dynamic = (f"dynamic boundary x_cm = {fmt(s.boundary_x_cm, 5)}" if math.isfinite(s.boundary_x_cm) else
+                   "no dynamic boundary in range")
+        names.append(f"{label}: {dynamic}" + ("" if shared else f", x_np = {fmt(s.x_np, 4)}"))
+    handles, words = variant_handles(names, colours)
+    for h, w in zip(handles, words):
+        ax.plot([], [], color=h.get_color(), ls=h.get_linestyle(), lw=h.get_linewidth(), label=w)
+    ax.plot([], [], color="0.3", lw=1.8, label="each variant's dynamic boundary: solid, in its colour")
+    if shared:
+        ax.axvline(sweeps[0].x_np, color="C7", ls="--", lw=1.6, zorder=5,
+                   label=f"static boundary: neutral point x_np = {fmt(sweeps[0].x_np, 4)} cbar (every variant)")
+    else:
+        ax.plot([], [], color="0.3", ls="--", lw=1.2, label="each variant's neutral point x_np: dashed, in its colour")
+
+
+def _x_span(sweeps: Sequence[StabilitySweep]) -> tuple[float, float]:
+    marks = [v for s in sweeps for v in (float(s.x_cm.min()), float(s.x_cm.max()), s.x_np,
+                                         *(b.x_cm for b in s.boundaries))]
+    return min(marks), max(marks)
+
+
+def build_stability_figure(sweep: StabilitySweep | Sequence[StabilitySweep], throttle_unit: str | None = None,
+                           labels: Sequence[str] = ()) -> Any:
     """max Re(eigenvalues) against x_cm with both boundaries, as a matplotlib Figure.
 
     See :func:`stability_figure`.
     """
-    order = np.argsort(sweep.x_cm)
-    x = sweep.x_cm[order]
-    r = np.where(sweep.trimmed[order], sweep.max_real_rad_s[order], np.nan)
+    sweeps = [sweep] if isinstance(sweep, StabilitySweep) else list(sweep)
+    first = sweeps[0]
     fig, ax = new_figure(1, 1, (11, 7.5))
-    style_axes(ax, f"{sweep.aircraft}: static and dynamic stability against the mass-centre position\n"
-                   f"{sweep.spec.describe()} trim re-solved at each x_cm ({fixed_words(sweep.spec, throttle_unit)})\n"
-                   f"linear model states ({', '.join(sweep.states)})",
+    each = f"; one curve per variant ({len(sweeps)})" if len(sweeps) > 1 else ""
+    style_axes(ax, units.words(
+                   f"{first.aircraft}: static and dynamic stability against the mass-centre position\n"
+                   f"{first.spec.describe()} trim re-solved at each x_cm ({fixed_words(first.spec, throttle_unit)})\n"
+                   f"linear model states ({', '.join(first.states)}){each}"),
                "mass-centre position x_cm  [fraction of cbar, + forward of R]", "")
     ax.axhline(0.0, color="0.3", lw=0.8)
-    ax.plot(x, r, color="C0", lw=1.8, marker="." if x.size <= 60 else None, zorder=4,
-            label="largest real part of the eigenvalues [rad/s]")
-    _y_axis(ax, r)
-    marks = [float(x[0]), float(x[-1]), sweep.x_np, *(b.x_cm for b in sweep.boundaries)]
-    span = max(marks) - min(marks)
-    _boundaries(ax, sweep, span)
-    if (~sweep.trimmed).any():
-        ax.plot([], [], " ", label=f"{int((~sweep.trimmed).sum())} positions without a trim (left out)")
-    ax.set_xlim(min(marks) - 0.03 * span, max(marks) + 0.03 * span)
-    fig.legend(*ax.get_legend_handles_labels(), fontsize=9, loc="outside lower center", ncols=2, frameon=False)
+    low, high = _x_span(sweeps)
+    span = high - low
+    if len(sweeps) == 1:
+        order = np.argsort(first.x_cm)
+        x = first.x_cm[order]
+        r = np.where(first.trimmed[order], first.max_real_rad_s[order], np.nan)
+        ax.plot(x, r, color="C0", lw=1.8, marker="." if x.size <= 60 else None, zorder=4,
+                label="largest real part of the eigenvalues [rad/s]")
+        _y_axis(ax, r)
+        _boundaries(ax, first, span)
+    else:
+        _variant_lines(ax, sweeps, labels or [f"variant {k + 1}" for k in range(len(sweeps))])
+        _y_axis(ax, np.concatenate([np.where(s.trimmed, s.max_real_rad_s, np.nan) for s in sweeps]))
+    untrimmed = sum(int((~s.trimmed).sum()) for s in sweeps)
+    if untrimmed:
+        ax.plot([], [], " ", label=f"{untrimmed} positions without a trim (left out)")
+    ax.set_xlim(low - 0.03 * span, high + 0.03 * span)
+    handles, words = ax.get_legend_handles_labels()
+    fig.legend(handles, words, fontsize=9, loc="outside lower center", frameon=False,
+               ncols=2 if max(len(w) for w in words) <= 70 else 1)
     ax.title.set_fontsize(11)
     return fig
 
 
-def stability_figure(sweep: StabilitySweep, image_format: str = "png", throttle_unit: str | None = None) -> bytes:
+def stability_figure(sweep: StabilitySweep | Sequence[StabilitySweep], image_format: str = "png",
+                     throttle_unit: str | None = None, labels: Sequence[str] = ()) -> bytes:
     """max Re(eigenvalues) against x_cm with both boundaries, rendered (PNG, SVG or PDF bytes).
 
     Parameters
     ----------
-    sweep : StabilitySweep
-        From :func:`aerotool.core.stability_sweep.stability_sweep`.
+    sweep : StabilitySweep or sequence of StabilitySweep
+        From :func:`aerotool.core.stability_sweep.stability_sweep`; one per aircraft
+        variant (``--set`` lists and ranges) draws one curve each.
     image_format : {"png", "svg", "pdf"}
     throttle_unit : {"hp", "fraction"}, optional
-        Writes the fixed throttle with its unit in the subtitle.
+        Writes the fixed throttle with its unit in the subtitle (in the units shown).
+    labels : sequence of str
+        The variants' names for the legend.
 
     Notes
     -----
@@ -144,6 +198,7 @@ def stability_figure(sweep: StabilitySweep, image_format: str = "png", throttle_
     forward one with the stable side forward (`sweep.boundary_x_cm`) is emphasized. When
     a dynamic boundary coincides with the static one (no thrust moment: the Cessna), it is
     drawn wide under the dashed static line, and the legend says they coincide. A y axis
-    on a symlog scale has plain labelled ticks on both sides of 0.
+    on a symlog scale has plain labelled ticks on both sides of 0. With several variants
+    each has its colour, its boundaries solid and its neutral point dashed in it.
     """
-    return figure_bytes(build_stability_figure(sweep, throttle_unit), image_format)
+    return figure_bytes(build_stability_figure(sweep, throttle_unit, labels), image_format)

@@ -171,3 +171,103 @@ def test_tables_never_cut_a_number(columns, args):
     assert max(len(line) for line in r.stdout.splitlines()) <= int(columns)
     if args[0] == "transport":
         assert "+0.0076" in r.stdout  # the answer of exercise 19 (b) at x_cm = -0.25
+
+
+# --- --set KEY=LIST|RANGE: one x_cm sweep per aircraft variant (issue 11) ----------------------------------------
+
+
+def sweep_json(*args: str) -> dict:
+    r = runner.invoke(app, ["sweep-cm", *args, "--json"])
+    assert r.exit_code == 0, r.stderr
+    return json.loads(r.stdout)
+
+
+@pytest.mark.parametrize("base", [
+    ["transport", "--x-cm", "-0.3:-0.2:0.02", "--throttle", "0.3", "--stability"],
+    ["cessna182", "--x-cm", "-0.2:0.2:0.1"],  # static: no trim at the neutral point
+])
+def test_every_row_of_a_set_range_is_the_single_variant_sweep(base):
+    data = sweep_json(*base, "--set", "mass.weight=150000,170000" if base[0] == "transport" else
+                      "aero.CM_alpha=-0.5:-0.7:-0.1")
+    key = data["set"][0]
+    values = sorted({row[key] for row in data["rows"]}, key=[row[key] for row in data["rows"]].index)
+    assert len(values) in (2, 3) and data["n_rows"] == len(data["rows"])
+    n = len(data["rows"]) // len(values)
+    for k, value in enumerate(values):  # the --set values vary slowest
+        single = sweep_json(*base, "--set", f"{key}={value!r}")
+        rows = data["rows"][k * n:(k + 1) * n]
+        assert all(row[key] == value for row in rows)
+        assert [{c: v for c, v in row.items() if c != key} for row in rows] == single["rows"]
+        variant = data["variants"][k]
+        assert variant[key] == value and variant["x_np"] == single["x_np"]
+        assert variant["no_trim_reason"] == single["no_trim_reason"]
+        if "stability" in single:
+            assert variant["stability"] == single["stability"]
+
+
+def test_the_variants_neutral_points_are_their_own():
+    data = sweep_json("cessna182", "--x-cm", "-0.3:0.3:0.1", "--set", "aero.CM_alpha=-0.5,-0.7")
+    assert [v["x_np"] for v in data["variants"]] == pytest.approx([-0.5 / 4.41, -0.7 / 4.41], rel=1e-12)  # (3.25)
+    assert list(data) == ["aircraft", "kind", "moment", "fixed", "set", "n_rows", "variants", "rows"]
+
+
+def test_set_range_csv_rows_carry_the_values(tmp_path):
+    out = tmp_path / "s.csv"
+    r = runner.invoke(app, ["sweep-cm", "cessna182", "--x-cm", "0,0.1", "--throttle", "100", "--set",
+                            "mass.weight=2000:2600:300", "--set", "aero.CM_q=-10,-12", "--csv", str(out)])
+    assert r.exit_code == 0, r.stderr
+    rows = list(csv.DictReader(out.open()))
+    assert list(rows[0])[:3] == ["mass.weight", "aero.CM_q", "x_cm"]
+    assert [(float(r["mass.weight"]), float(r["aero.CM_q"]), float(r["x_cm"])) for r in rows] == [
+        (w, q, x) for w in (2000.0, 2300.0, 2600.0) for q in (-10.0, -12.0) for x in (0.0, 0.1)]
+
+
+def test_the_table_shows_the_set_values_of_each_row():
+    r = CliRunner(env={"COLUMNS": "100"}).invoke(app, ["sweep-cm", "cessna182", "--x-cm", "-0.1:0.3:0.01",
+                                                       "--throttle", "100", "--set", "mass.weight=2000,2600"])
+    assert r.exit_code == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert "mass.weight" in lines[2] and "[lb]" in lines[3]
+    body = [line.split() for line in lines if line.strip().startswith(("2000", "2600"))]
+    half = len(body) // 2
+    assert 20 <= len(body) <= 40 and [b[0] for b in body] == ["2000"] * half + ["2600"] * half
+    assert [b[1] for b in body[:half]] == [b[1] for b in body[half:]]  # each variant at the same x_cm
+    assert "0.0000" in [b[1] for b in body]  # the subset keeps the position nearest 0
+    assert f"{len(body)} of 82 rows shown" in " ".join(r.stdout.split())
+    assert max(len(line) for line in lines) <= 100
+
+
+def test_the_mass_centre_is_swept_by_x_cm_not_by_set():
+    r = runner.invoke(app, ["sweep-cm", "cessna182", "--x-cm", "0,0.1", "--set", "mass.x_cm=0,0.1"])
+    assert r.exit_code == 2 and "--x-cm" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_the_sheets_draw_one_curve_per_variant(tmp_path, monkeypatch):
+    from aerotool.output import stability_figure, sweep_view
+
+    figures = []
+
+    def keep(fig, fmt="png"):
+        fig.canvas.draw()
+        figures.append(fig)
+        return b"\x89PNG"
+
+    monkeypatch.setattr(sweep_view, "figure_bytes", keep)
+    monkeypatch.setattr(stability_figure, "figure_bytes", keep)
+    r = runner.invoke(app, ["sweep-cm", "transport", "--x-cm", "-0.4:0.1:0.02", "--throttle", "0.3", "--stability",
+                            "--set", "propulsion.thrust_moment_arm=0,2,4", "--png", str(tmp_path / "s.png")])
+    assert r.exit_code == 0, r.stderr
+    sheet, stab = figures
+    legend = [t.get_text() for t in sheet.legends[0].get_texts()]
+    assert [t for t in legend if t.startswith("propulsion.")] == [
+        "propulsion.thrust_moment_arm=0 ft", "propulsion.thrust_moment_arm=2 ft", "propulsion.thrust_moment_arm=4 ft"]
+    (elevator,) = [ax for ax in sheet.axes if ax.get_ylabel() == "trim elevator [deg]"]
+    curves = [line for line in elevator.lines if line.get_linestyle() == "-" and len(line.get_xdata()) == 26]
+    assert len(curves) == 3 and len({line.get_color() for line in curves}) == 3
+    data = sweep_json("transport", "--x-cm", "-0.4:0.1:0.02", "--throttle", "0.3", "--set",
+                      "propulsion.thrust_moment_arm=0,2,4")
+    for k, line in enumerate(sorted(curves, key=lambda c: c.get_ydata()[0])):  # more arm, more elevator aft
+        rows = data["rows"][k * 26:(k + 1) * 26]
+        assert line.get_ydata() == pytest.approx([row["elevator_deg"] for row in rows], rel=1e-12)
+    stab_legend = [t.get_text() for t in stab.legends[0].get_texts()]
+    assert any("=2 ft: dynamic boundary x_cm = -0.24811" in t for t in stab_legend)  # exercise 19 (b)

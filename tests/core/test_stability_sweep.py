@@ -66,6 +66,17 @@ def test_chunks_do_not_change_the_numbers(transport, monkeypatch):
     assert np.array_equal(trim_eigenvalues(transport, b), whole)
 
 
+def test_the_batch_does_not_change_the_sign_of_a_zero(transport, monkeypatch):
+    """x_cm = -0.25 has four real roots: alone in a batch, eigvals gives a real array; zeros stay +0.0."""
+    b = solve_batch(transport, TRANSPORT_LEVEL, x_cm=np.array([-0.3, -0.25, 0.0]))
+    whole = trim_eigenvalues(transport, b)
+    monkeypatch.setattr(ss, "CHUNK", 1)
+    alone = trim_eigenvalues(transport, b)
+    assert (alone[1].imag == 0).all()
+    for e in (whole, alone):
+        assert not np.signbit(e.real[e.real == 0]).any() and not np.signbit(e.imag[e.imag == 0]).any()
+
+
 def test_the_sweep_reuses_the_trims_it_is_given(transport, monkeypatch):
     xs = np.arange(-0.4, 0.1001, 0.02)
     own = stability_sweep(transport, TRANSPORT_LEVEL, xs)
@@ -98,3 +109,34 @@ def test_bad_positions_name_the_parameter(transport):
         with pytest.raises(ParameterError) as info:
             stability_sweep(transport, TRANSPORT_LEVEL, bad)
         assert info.value.parameter == "x_cm" and "--" not in str(info.value)
+
+
+def test_chunks_then_boundaries_are_the_whole_stability_sweep(transport):
+    """What sweep-cm streams: per-chunk eigenvalues, then the boundary from every position's max Re."""
+    from aerotool.core.stability_sweep import dynamic_boundaries, join_stability, point_stability
+    from aerotool.core.sweep import sweep_chunks
+
+    xs = np.round(np.arange(-0.4, 0.1001, 0.02), 10)
+    whole = stability_sweep(transport, TRANSPORT_LEVEL, xs)
+    parts = [point_stability(transport, TRANSPORT_LEVEL, s) for s in sweep_chunks(transport, xs, TRANSPORT_LEVEL,
+                                                                                   chunk=4)]
+    assert all(p.boundaries == () and np.isnan(p.boundary_x_cm) for p in parts)
+    max_re = np.concatenate([p.max_real_rad_s for p in parts])
+    boundaries, boundary = dynamic_boundaries(transport, TRANSPORT_LEVEL, xs, max_re)
+    assert boundaries == whole.boundaries and boundary == whole.boundary_x_cm
+    assert boundary == pytest.approx(-0.2481, abs=1e-4)  # exercise 19 (b), docs/exercises.md
+    joined = join_stability(parts, boundaries, boundary)
+    for name in ss.POINT_FIELDS:
+        assert np.array_equal(getattr(joined, name), getattr(whole, name), equal_nan=True), name
+    assert joined.take([0, 2]).x_cm.tolist() == [xs[0], xs[2]]
+
+
+def test_boundaries_need_one_max_re_per_position(transport):
+    from aerotool.core.stability_sweep import dynamic_boundaries, join_stability
+
+    with pytest.raises(ParameterError) as info:
+        dynamic_boundaries(transport, TRANSPORT_LEVEL, [-0.3, -0.2], [0.1])
+    assert info.value.parameter == "max_real_rad_s"
+    with pytest.raises(ParameterError) as info:
+        join_stability([])
+    assert info.value.parameter == "parts"
