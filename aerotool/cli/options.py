@@ -16,9 +16,22 @@ class Units(str, Enum):
     si = "si"
 
 
-def _use_units(value: Units) -> Units:
-    from aerotool.output.units import use
+def _use_units(ctx: typer.Context, value: Units) -> Units:
+    """Set the display units: the option, else ``AEROTOOL_UNITS``, else imperial.
 
+    The environment variable is read here as well as by click's ``envvar``, because typer
+    0.26 (the lowest version allowed) passes the default instead.
+    """
+    import os
+
+    from aerotool.output.units import ENV, SYSTEMS, use
+
+    source = ctx.get_parameter_source("units")
+    if source is not None and source.name == "DEFAULT" and os.environ.get(ENV):
+        chosen = os.environ[ENV].strip().lower()
+        if chosen not in SYSTEMS:
+            raise typer.BadParameter(f"{ENV}={os.environ[ENV]!r}: expected one of {', '.join(SYSTEMS)}")
+        value = Units(chosen)
     use(value.value)
     return value
 
