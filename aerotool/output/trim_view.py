@@ -12,7 +12,6 @@ from aerotool.core.constants import DEG_PER_RAD, KT_PER_FT_S
 from aerotool.output import units
 
 if TYPE_CHECKING:
-    from aerotool.core.manoeuvre import ManoeuvrePoint
     from aerotool.core.pull_up_rows import PullUpRows
     from aerotool.core.trim import TrimPoint, TrimResult, TrimRows
     from aerotool.core.trim_spec import TrimSpec
@@ -292,46 +291,3 @@ def rows_table(title: str, records: list[dict[str, Any]], swept: list[tuple[str,
         notes.append("'no trim': the reason is in --json")
     print_tables(table(title, headers, out, caption="; ".join(notes + ([caption] if caption else [])) or None,
                        compact=True))
-
-
-# --- neutral-point: the manoeuvre point ---------------------------------------------------------------------------
-
-
-def manoeuvre_record(m: ManoeuvrePoint) -> dict[str, Any]:
-    """The keys ``neutral-point --json`` adds: x_mp, manoeuvre_margin and the density and weight they hold for."""
-    margin = m.manoeuvre_margin
-    return {
-        "x_mp": m.x_mp,
-        "manoeuvre_margin": float(margin[0]) if margin.size == 1 else margin.tolist(),
-        "h_ft": m.h_ft,
-        "density_slug_ft3": m.rho_slug_ft3,
-        "weight_lb": m.weight_lb,
-    }
-
-
-def manoeuvre_table(m: ManoeuvrePoint) -> None:
-    """The stick-fixed manoeuvre point and the manoeuvre margin at each x_cm."""
-    from aerotool.output.tables import fmt, print_tables, table
-
-    rows = [["x_mp  [cbar, + fwd of R]", fmt(m.x_mp, 5)], ["x_mp - x_np  [cbar]", fmt(m.x_mp - m.x_np, 5)]]
-    rows += [[f"manoeuvre margin at x_cm = {fmt(x)}  [cbar]", fmt(mm)] for x, mm in zip(m.x_cm, m.manoeuvre_margin)]
-    caption = (f"stick fixed, pull-up (4.16, q = (n-1) g/V); depends on the density ({m.rho_slug_ft3:.5g} slug/ft^3"
-               f"{f' at {m.h_ft:g} ft' if m.h_ft else ''}) and the weight ({m.weight_lb:g} lb)")
-    print_tables(table(f"{m.aircraft}: manoeuvre point", ["quantity", "value"], rows, caption=caption))
-
-
-def manoeuvre_rows_table(aircraft: str, rows: list[dict[str, Any]], labels: list[str], keys: list[str]) -> None:
-    """Neutral and manoeuvre points per combination of swept ``--set`` values, a line per x_cm."""
-    from aerotool.output.tables import fmt, print_tables, table
-
-    headers = [label.replace(" [", "\n[") for label in labels] + ["x_np\n[cbar]", "x_mp\n[cbar]", "x_cm\n[cbar]",
-                                                                  "static\nmargin", "manoeuvre\nmargin"]
-    out = []
-    for r in rows:
-        per_x = zip(np.atleast_1d(r["x_cm"]), np.atleast_1d(r["static_margin"]), np.atleast_1d(r["manoeuvre_margin"]))
-        for x, sm, mm in per_x:
-            out.append([f"{r[k]:.6g}" for k in keys] + [fmt(r["x_np"], 5), fmt(r["x_mp"], 5), fmt(float(x)),
-                                                        fmt(float(sm)), fmt(float(mm))])
-    caption = (f"margins = x_cm - x_np, x_cm - x_mp (cbar); density {rows[0]['density_slug_ft3']:.5g} slug/ft^3"
-               if rows else None)
-    print_tables(table(f"{aircraft}: neutral and manoeuvre points", headers, out, caption=caption, compact=True))
