@@ -263,10 +263,9 @@ def _render_map(cond: trim_options.Conditions, category: str, kept: _Kept, outpu
     """The level map, rendered to memory."""
     import numpy as np
 
-    from aerotool.output.axis_units import axis_shown
     from aerotool.output.figures import figure_format
     from aerotool.output.handling_figure import LevelMap, level_map_bytes
-    from aerotool.output.units import words
+    from aerotool.output.units import axis_shown, words
 
     target = outputs.target("--png")
     assert target is not None

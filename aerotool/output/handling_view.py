@@ -20,11 +20,11 @@ from aerotool.core.handling import (
     level_text,
 )
 from aerotool.output import units
-from aerotool.output.axis_units import key_factor
 from aerotool.output.files import Plan, write_all
 from aerotool.output.render import show
 from aerotool.output.tables import fmt, print_tables, sig, table
 from aerotool.output.trim_view import trim_record
+from aerotool.output.units import key_factor
 from aerotool.output.values import finite_or_none
 
 LEVEL_WORDS = {

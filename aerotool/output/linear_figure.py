@@ -21,10 +21,10 @@ from aerotool.core.constants import DEG_PER_RAD
 from aerotool.core.linear import LinearModel
 from aerotool.core.modes import Mode
 from aerotool.output import units
-from aerotool.output.axis_units import axis_shown
 from aerotool.output.figures import figure_bytes, new_figure, style_axes
 from aerotool.output.linear_view import amplitude_time
 from aerotool.output.tables import fmt
+from aerotool.output.units import axis_shown
 
 ZOOM_RATIO = 5.0
 """A zoom panel is drawn when the fastest mode is this many times faster than the slowest."""

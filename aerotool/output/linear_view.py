@@ -20,11 +20,11 @@ from aerotool.core.linear import LinearModel, rescaled
 from aerotool.core.modes import Mode
 from aerotool.core.stability_sweep import StabilitySweep
 from aerotool.output import units
-from aerotool.output.axis_units import key_factor
 from aerotool.output.files import csv_bytes
 from aerotool.output.tables import print_tables, sig, table
 from aerotool.output.trim_view import trim_record
 from aerotool.output.trim_words import point_words
+from aerotool.output.units import key_factor
 from aerotool.output.values import finite_or_none
 
 CSV_NAMES = ("A.csv", "B.csv", "eigenvalues.csv")

@@ -17,10 +17,10 @@ from typing import Any
 
 from aerotool.core.response import ResponseResult, ResponseRows
 from aerotool.output import units
-from aerotool.output.axis_units import key_factor
 from aerotool.output.response_view import display_result, step_info_record, tf_record
 from aerotool.output.tables import column_format, print_tables, sig, table
 from aerotool.output.trim_view import trim_record
+from aerotool.output.units import key_factor
 
 POLE_SLOTS = 5
 """Poles (and zeros) per CSV row: the model has at most five states (V, alpha, theta, q, h)."""

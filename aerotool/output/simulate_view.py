@@ -470,10 +470,7 @@ def key_value(key: str, value: float) -> tuple[str, float]:
     """A swept row key and its value in the units shown (``V_ft_s``, 150 -> ``V_m_s``, 45.72 in SI units)."""
     if not units.is_si():
         return key, value
-    if key == "throttle":
-        return key, float(units.throttle(value, units.current().throttle_unit))
-    name, factor = units.column(key)
-    return name, value * factor
+    return units.column(key)[0], float(units.key_values(key, value))
 
 
 def flight_file_name(values: dict[str, float]) -> str:

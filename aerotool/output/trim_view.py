@@ -237,25 +237,15 @@ _TABLE_QUANTITIES = {  # row key -> header (unit on a second line)
 
 
 def shown_values(key: str, values: Any, throttle_unit: str | None) -> Any:
-    """Values of a row key (internal units: ``V_ft_s``, ``h_ft``, ``throttle``, a ``--set`` key) in the units of
-    the display, as the JSON and CSV show them."""
-    if key == "throttle":
-        return units.throttle(values, throttle_unit)
-    factor = units.column(key)[1] if units.is_si() else 1.0
-    if factor == 1.0 or values is None:
-        return values
-    return float(values) * factor if np.ndim(values) == 0 else np.asarray(values, dtype=float) * factor
+    """Values of a row key in the units of the display (:func:`aerotool.output.units.key_values`)."""
+    return units.throttle(values, throttle_unit) if key == "throttle" else units.key_values(key, values)
 
 
 def shown_label(key: str, label: str, throttle_unit: str | None) -> str:
-    """An axis label ``name [unit]`` of a row key with its unit in the units of the display
-    (``airspeed V [ft/s]`` -> ``airspeed V [m/s]``, ``throttle [hp]`` -> ``throttle [kW]``)."""
-    name, bracket, unit = label.rpartition(" [")
-    if not bracket or not unit.endswith("]") or not units.is_si():
+    """An axis label ``name [unit]`` of a row key in the units of the display (``airspeed V [m/s]``)."""
+    if key == "throttle" and throttle_unit != "hp":
         return label
-    if key == "throttle":
-        return f"{name} [{units.throttle_unit(throttle_unit)}]" if throttle_unit == "hp" else label
-    return f"{name} [{units.key_unit(key, unit[:-1])}]"
+    return units.key_label(key, label)
 
 
 def rows_table(title: str, records: list[dict[str, Any]], swept: list[tuple[str, str]], solved: list[str],

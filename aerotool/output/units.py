@@ -282,6 +282,44 @@ def key_factor(key: str) -> float:
     return _throttle_factor(_DISPLAY.get().throttle_unit) if name == "throttle" else factor
 
 
+def key_values(key: str, values: Any) -> Any:
+    """Values of a row key (``V_ft_s``, ``h_ft``, ``throttle``, a ``--set`` key) in the units shown, as the
+    JSON and CSV show them (a float, an array, or None as given)."""
+    factor = key_factor(key)
+    if factor == 1.0 or values is None:
+        return values
+    import numpy as np
+
+    return float(values) * factor if np.ndim(values) == 0 else np.asarray(values, dtype=float) * factor
+
+
+_BRACKET = re.compile(r"\[(?P<unit>[^\],]+)(?P<rest>[^\]]*)\]$")
+
+
+def key_label(key: str, label: str) -> str:
+    """A label ending in ``[unit]`` (or ``[unit, words]``) with the unit of row key `key` in the units shown.
+
+    ``key_label("V_ft_s", "airspeed V [ft/s]")`` is ``"airspeed V [m/s]"`` in SI units;
+    ``throttle [hp]`` becomes ``throttle [kW]``; units without a dimension (deg, cbar, 0..1) stay.
+    """
+    m = _BRACKET.search(label)
+    if m is None or not is_si():
+        return label
+    unit_text = m.group("unit").strip()
+    if key == "throttle":
+        shown = unit("power") if unit_text == "hp" else unit_text
+    else:
+        shown = key_unit(key, unit_text)
+    return f"{label[:m.start()]}[{shown}{m.group('rest')}]"
+
+
+def axis_shown(key: str, label: str, values: Any) -> tuple[str, Any]:
+    """A swept quantity's label and values (an array) in the units shown."""
+    import numpy as np
+
+    return key_label(key, label), np.asarray(values, dtype=float) * key_factor(key)
+
+
 def columns(names: list[str] | tuple[str, ...]) -> tuple[list[str], list[float]]:
     """CSV header names in the units shown, and the factor on each column's values."""
     if not is_si():

@@ -174,3 +174,19 @@ def test_csv_text_cells_are_reworded() -> None:
     assert units.cell(True, FT) is True
     units.use("imperial")
     assert units.cell("at 100 ft/s", 1.0) == "at 100 ft/s"
+
+
+def test_row_key_values_and_labels() -> None:
+    assert units.key_label("V_ft_s", "airspeed V [ft/s]") == "airspeed V [ft/s]"
+    units.use("si")
+    units.use_throttle("hp")
+    units.use_key("mass.weight", 1, 1, "lb")
+    assert units.key_label("V_ft_s", "airspeed V [ft/s]") == "airspeed V [m/s]"
+    assert units.key_label("throttle", "throttle [hp]") == "throttle [kW]"
+    assert units.key_label("mass.weight", "mass.weight [lb]") == "mass.weight [N]"
+    assert units.key_label("x_cm", "x_cm [cbar, + fwd of R]") == "x_cm [cbar, + fwd of R]"
+    assert units.key_values("h_ft", 1000.0) == pytest.approx(1000 * FT)
+    np.testing.assert_allclose(units.key_values("mass.weight", [2000.0, 2600.0]), [2000 * LBF, 2600 * LBF])
+    assert units.key_values("throttle", 100.0) == pytest.approx(100 * HP_KW)
+    label, values = units.axis_shown("V_ft_s", "V [ft/s]", [100.0])
+    assert label == "V [m/s]" and values[0] == pytest.approx(100 * FT)
