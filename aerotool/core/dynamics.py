@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -138,6 +139,101 @@ def trim_residuals(
     along = -f.D - W * np.sin(gamma) + f.T * np.cos(alpha - eps)
     normal = f.L - W * np.cos(gamma) + f.T * np.sin(alpha - eps) - W * (load_factor - 1.0)
     return along, normal, f.M + f.M_T
+
+
+def trim_jacobian(
+    ac: Aircraft,
+    V_ft_s: ArrayLike,
+    alpha_rad: ArrayLike,
+    gamma_rad: ArrayLike,
+    elevator_rad: ArrayLike,
+    throttle: ArrayLike,
+    rho_slug_ft3: ArrayLike,
+    exact_moment: bool = False,
+    x_cm: ArrayLike | None = None,
+    load_factor: float = 1.0,
+) -> tuple[NDArray, NDArray]:
+    """The steady-flight equations (4.17) of :func:`trim_residuals` and their derivatives, written out.
+
+    Parameters are those of :func:`trim_residuals` (real arrays, broadcast together).
+
+    Returns
+    -------
+    r : ndarray, shape (..., 3)
+        Along the path, normal to it (lb), moment about the cm (lb*ft).
+    J : ndarray, shape (..., 3, 5)
+        d r_i / d(alpha, V, gamma, elevator, throttle): exact, as a complex-step derivative
+        of :func:`trim_residuals` is, at a fraction of its cost (the trim's Newton iteration
+        evaluates it at every step). NaN where the equations are (outside a table).
+
+    Notes
+    -----
+    The static coefficients' slopes are CL_alpha, CM_alpha (or the table's, 3.13, 3.30) and
+    dCD/dCL = 2 k (CL - CL_at_CD_min) (3.14; a tabulated CD has its own slope); the pull-up's
+    q terms (4.7, 4.8) scale with (cbar / 2V) q = cbar (n - 1) g / (2 V^2).
+    """
+    a, p = ac.aero, ac.propulsion
+    V, alpha, gamma = np.asarray(V_ft_s), np.asarray(alpha_rad), np.asarray(gamma_rad)
+    W, S, c, eps, e_T = ac.weight_lb, ac.wing_area_ft2, ac.chord_ft, p.thrust_angle_rad, p.thrust_moment_arm_ft
+    x = np.asarray(ac.x_cm if x_cm is None else x_cm)
+    CL, CL_a, CL_V, CD, CD_a, CD_e, CM_R, CM_a, CM_V = _coefficients_with_slopes(ac, V, alpha, elevator_rad,
+                                                                                load_factor)
+    CM = ae.transfer_moment(CM_R, alpha, CL, CD, x, ac.z_cm, exact_moment)
+    if exact_moment:
+        sa, ca, z = np.sin(alpha), np.cos(alpha), ac.z_cm
+        CZ_a, CX_a = -CL_a * ca + CL * sa - CD_a * sa - CD * ca, CL_a * sa + CL * ca - CD_a * ca + CD * sa
+        CMd_a = CM_a + CZ_a * x - CX_a * z
+        CMd_V = CM_V - CL_V * ca * x - CL_V * sa * z
+        CMd_e = a.CM_elevator + (-a.CL_elevator * ca - CD_e * sa) * x - (a.CL_elevator * sa - CD_e * ca) * z
+    else:
+        CMd_a, CMd_V, CMd_e = CM_a - CL_a * x, CM_V - CL_V * x, a.CM_elevator - a.CL_elevator * x
+    qS = 0.5 * np.asarray(rho_slug_ft3) * V**2 * S
+    qS_V, qSc = np.asarray(rho_slug_ft3) * S * V, qS * c
+    T = p.thrust_lb(throttle, V)
+    if p.model == "power":
+        T_t = p.efficiency * FT_LB_S_PER_HP / V
+        T_V = -T / V
+    else:
+        T_t, T_V = p.static_thrust_lb + p.thrust_slope_lb_s_ft * V, np.asarray(throttle) * p.thrust_slope_lb_s_ft
+    s_t, c_t, s_g, c_g = np.sin(alpha - eps), np.cos(alpha - eps), np.sin(gamma), np.cos(gamma)
+    r = [-(qS * CD) - W * s_g + T * c_t, qS * CL - W * c_g + T * s_t - W * (load_factor - 1.0), qSc * CM + e_T * T]
+    rows = [[-qS * CD_a - T * s_t, -qS_V * CD + T_V * c_t, -W * c_g, -qS * CD_e, T_t * c_t],
+            [qS * CL_a + T * c_t, qS_V * CL + qS * CL_V + T_V * s_t, W * s_g, qS * a.CL_elevator, T_t * s_t],
+            [qSc * CMd_a, qS_V * c * CM + qSc * CMd_V + e_T * T_V, 0.0, qSc * CMd_e, e_T * T_t]]
+    shape = np.broadcast_shapes(*(np.shape(v) for v in (*r, *rows[0], *rows[1], *rows[2])))
+    J = np.empty((*shape, 3, 5))
+    for i, row in enumerate(rows):
+        for j, value in enumerate(row):
+            J[..., i, j] = value
+    out = np.empty((*shape, 3))
+    for i, value in enumerate(r):
+        out[..., i] = value
+    return out, J
+
+
+def _coefficients_with_slopes(ac: Aircraft, V: NDArray, alpha: NDArray, elevator_rad: ArrayLike,
+                              load_factor: float) -> tuple[Any, ...]:
+    """CL (with a pull-up's q term), dCL/dalpha, dCL/dV, CD, dCD/dalpha, dCD/del, CM_R (with its q term),
+    dCM_R/dalpha and dCM_R/dV, as :func:`flight_forces` has the coefficients (alpha-dot = 0)."""
+    a = ac.aero
+    CL_static = ae.lift_coefficient(a, alpha, elevator_rad)
+    CL_a = ae.lift_slope(a, alpha) if a.table is not None else a.CL_alpha
+    CM_a = ae.moment_slope_R(a, alpha) if a.table is not None else a.CM_alpha
+    CD = ae.drag_coefficient(a, CL_static, alpha)
+    if a.table is not None and a.table.has_CD:
+        CD_a, CD_e = a.table.curve("CD").slope(alpha), 0.0
+    else:
+        CD_CL = 2.0 * a.k * (CL_static - a.CL_at_CD_min)
+        CD_a, CD_e = CD_CL * CL_a, CD_CL * a.CL_elevator
+    CL, CM_R = CL_static, ae.moment_coefficient_R(a, alpha, elevator_rad)
+    CL_V = CM_V = np.zeros(())
+    if load_factor != 1.0:
+        rate_scale = ac.chord_ft / (2.0 * V)
+        q = (load_factor - 1.0) * ac.gravity_ft_s2 / V
+        lift_q = rate_scale * (a.CL_alphadot * 0.0 + a.CL_q * q)
+        moment_q = rate_scale * (a.CM_alphadot * 0.0 + a.CM_q * q)
+        CL, CM_R, CL_V, CM_V = CL + lift_q, CM_R + moment_q, -2.0 * lift_q / V, -2.0 * moment_q / V
+    return CL, CL_a, CL_V, CD, CD_a, CD_e, CM_R, CM_a, CM_V
 
 
 def state_derivative(

@@ -1,10 +1,11 @@
 """Equilibrium (trim) of the longitudinal equations (4.17): one condition, in full.
 
-:func:`trim` solves one condition with the batched solver of
-:mod:`aerotool.core.trim_batch` and returns every equilibrium found, the one a pilot
+:func:`trim` solves one condition (the batched solver's algorithm in floats,
+:mod:`aerotool.core.trim_scalar`) and returns every equilibrium found, the one a pilot
 would fly first, with what to be careful about; when there is none it raises a
 :class:`~aerotool.core.errors.NoSolutionError` that says why in flight terms
-(:mod:`aerotool.core.trim_explain`).
+(:mod:`aerotool.core.trim_explain`). :func:`trim_many` solves many conditions as array
+computations (:mod:`aerotool.core.trim_batch`), row by row the same answers.
 
 The search domain (:mod:`aerotool.core.trim_domain`) and the batched solver are
 re-exported here: ``from aerotool.core.trim import solve_batch, ELEVATOR_DOMAIN_RAD``.
@@ -12,6 +13,7 @@ re-exported here: ``from aerotool.core.trim import solve_batch, ELEVATOR_DOMAIN_
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from typing import Any
@@ -39,6 +41,7 @@ from aerotool.core.trim_domain import (
     THROTTLE_TOL,
 )
 from aerotool.core.trim_explain import explain_no_trim
+from aerotool.core.trim_scalar import coefficients, solve_one, thrust_lb
 from aerotool.core.trim_spec import TrimKind, TrimSpec
 
 __all__ = [
@@ -149,14 +152,16 @@ def _warnings(ac: Aircraft, p: TrimPoint, margin: float) -> list[str]:
     if not lim.alpha_rad[0] <= p.alpha_rad <= lim.alpha_rad[1]:
         beyond = (" (beyond stall: the linear lift model does not hold there)"
                   if p.alpha_rad > lim.alpha_rad[1] and ac.aero.table is None else "")
-        out.append(f"alpha = {p.alpha_rad * d:.2f} deg is outside the aircraft's limits "
-                   f"[{lim.alpha_rad[0] * d:g}, {lim.alpha_rad[1] * d:g}] deg{beyond}")
+        value, lo, hi = _outside(p.alpha_rad * d, (lim.alpha_rad[0] * d, lim.alpha_rad[1] * d), decimals=2)
+        out.append(f"alpha = {value} deg is outside the aircraft's limits [{lo}, {hi}] deg{beyond}")
     if not lim.elevator_rad[0] <= p.elevator_rad <= lim.elevator_rad[1]:
-        out.append(f"elevator = {p.elevator_rad * d:.2f} deg is outside the aircraft's limits "
-                   f"[{lim.elevator_rad[0] * d:g}, {lim.elevator_rad[1] * d:g}] deg")
+        value, lo, hi = _outside(p.elevator_rad * d, (lim.elevator_rad[0] * d, lim.elevator_rad[1] * d), decimals=2)
+        out.append(f"elevator = {value} deg is outside the aircraft's limits [{lo}, {hi}] deg")
     if lim.throttle is not None and not lim.throttle[0] - THROTTLE_TOL <= p.throttle <= lim.throttle[1] + THROTTLE_TOL:
-        out.append(f"throttle = {p.throttle:.4g} is outside the aircraft's limits "
-                   f"[{lim.throttle[0]:g}, {lim.throttle[1]:g}] {ac.propulsion.throttle_unit}")
+        unit = ac.propulsion.throttle_unit
+        value, lo, hi = _outside(p.throttle, lim.throttle)
+        out.append(f"throttle = {value}{' hp' if unit == 'hp' else ''} is outside the aircraft's limits "
+                   f"[{lo}, {hi}] {unit}")
     if abs(p.gamma_rad) > STEEP_PATH_RAD:
         out.append(f"gamma = {p.gamma_rad * d:.1f} deg: a steep {'climb' if p.gamma_rad > 0 else 'dive'}, "
                    "far from the conditions the aerodynamic data describe")
@@ -169,6 +174,26 @@ def _warnings(ac: Aircraft, p: TrimPoint, margin: float) -> list[str]:
         out.append(f"the cg is behind the neutral point (static margin {margin:.4f} cbar): "
                    "this trim is statically unstable")
     return out
+
+
+def _outside(value: float, limits: tuple[float, float], decimals: int | None = None) -> tuple[str, str, str]:
+    """`value` and the `limits` it lies outside, as text that shows it: "230.004" outside "[0, 230.000]".
+
+    The value has `decimals` decimals (else 4 significant digits), or more where fewer would
+    round it onto or inside the limits; the limit it crosses then gets as many decimals, so
+    that a conversion of the units shown keeps them apart. Limits print as ``{:g}`` otherwise.
+    """
+    lo, hi = limits
+    above = value > hi
+    for extra in range(16):
+        text = f"{value:.{decimals + extra}f}" if decimals is not None else f"{value:.{4 + extra}g}"
+        shown = float(text)
+        if (shown > hi) if above else (shown < lo):
+            break
+    if extra == 0 or "e" in text:
+        return text, f"{lo:g}", f"{hi:g}"
+    places = len(text.partition(".")[2])
+    return text, f"{lo:.{places}f}" if not above else f"{lo:g}", f"{hi:.{places}f}" if above else f"{hi:g}"
 
 
 def _others_warning(ac: Aircraft, kind: TrimKind, others: tuple[TrimPoint, ...]) -> str:
@@ -203,17 +228,22 @@ def trim(ac: Aircraft, spec: TrimSpec, h_ft: float = 0.0) -> TrimResult:
     NoSolutionError
         No equilibrium in the physical domain; the message says why in flight terms
         and how close the solver came (residual of each equation).
+
+    Notes
+    -----
+    One condition is solved in floats (:mod:`aerotool.core.trim_scalar`): the batched
+    solver's starts, iteration and choice of root, without the cost of array calls, so
+    the answer is the row :func:`solve_batch` gives for it (to rounding).
     """
-    batch = solve_batch(ac, spec, h_ft=h_ft)
-    rho = float(ac.atmosphere.density(h_ft))
+    one = solve_one(ac, spec, h_ft)
+    rho = one.rho_slug_ft3
     kind = spec.kind
-    if batch.n_solutions[0] == 0:
-        raise explain_no_trim(ac, spec, h_ft, batch.best_point[0], batch.best_residual[0],
-                              bool(batch.reverse_thrust[0]))
-    chosen = np.array([batch.alpha_rad[0], *(_unknown_values(spec, batch))])
-    solution = _point(ac, spec, chosen, ac.x_cm, rho)
-    others = tuple(_point(ac, spec, u, ac.x_cm, rho) for u in batch.others[0])
-    margin = _margin(ac, np.array([ac.x_cm]), np.array([solution.alpha_rad]))[0]
+    if one.chosen is None:
+        raise explain_no_trim(ac, spec, h_ft, np.array(one.best_point), np.array(one.best_residual),
+                              one.reverse_thrust)
+    solution = _float_point(ac, spec, one.chosen, one.residual)
+    others = tuple(_float_point(ac, spec, u, r) for u, r in zip(one.others, one.others_residual))
+    margin = _float_margin(ac, solution.alpha_rad)
     return TrimResult(
         aircraft=ac.name, kind=kind, spec=spec, solution=solution, other_solutions=others, x_cm=ac.x_cm,
         static_margin=margin, h_ft=h_ft, rho_slug_ft3=rho, throttle_unit=ac.propulsion.throttle_unit,
@@ -222,22 +252,46 @@ def trim(ac: Aircraft, spec: TrimSpec, h_ft: float = 0.0) -> TrimResult:
     )
 
 
+def _float_point(ac: Aircraft, spec: TrimSpec, u: tuple[float, float, float],
+                 residual: tuple[float, float, float]) -> TrimPoint:
+    """The equilibrium at unknowns `u` with its residuals `residual`, as :func:`_point` gives it, in floats."""
+    v = dict(zip(("alpha", *spec.unknowns), u))
+    v.update((k, float(x)) for k, x in spec.fixed.items())  # a spec may hold ints: the point has floats
+    V, alpha, gamma, el, th = v["V"], v["alpha"], v["gamma"], v["elevator"], v["throttle"]
+    CL, CD = coefficients(ac, alpha, el)
+    return TrimPoint(
+        V_ft_s=V, alpha_rad=alpha, gamma_rad=gamma, theta_rad=alpha + gamma, elevator_rad=el, throttle=th,
+        thrust_lb=thrust_lb(ac, th, V), CL=CL, CD=CD, L_over_D=_ratio(CL, CD), residual=residual,
+        q_rad_s=(spec.load_factor - 1.0) * ac.gravity_ft_s2 / V,
+    )
+
+
+def _ratio(a: float, b: float) -> float:
+    """a / b with IEEE division by zero (inf with the quotient's sign, NaN for 0/0), as numpy divides."""
+    try:
+        return a / b
+    except ZeroDivisionError:
+        return math.nan if a == 0.0 or math.isnan(a) else math.copysign(math.inf, a) * math.copysign(1.0, b)
+
+
+def _float_margin(ac: Aircraft, alpha_rad: float) -> float:
+    """:func:`_margin` of the aircraft's cg at one trim."""
+    if ac.aero.table is None:  # x_np = CM_alpha / CL_alpha (3.25), as aero.neutral_point divides
+        return ac.x_cm - _ratio(ac.aero.CM_alpha, ac.aero.CL_alpha)
+    with np.errstate(all="ignore"):
+        return float(ac.x_cm - neutral_point_at(ac.aero, alpha_rad))
+
+
 def _elevator_per_g(ac: Aircraft, spec: TrimSpec, pull_up: TrimPoint, h_ft: float) -> float | None:
     """Stick-fixed elevator per g at the pull-up's speed: (el(n) - el(1)) / (n - 1), both at that V.
 
     None when level flight at that speed has no trim (the slope is then undefined).
     """
     level = replace(spec, V_ft_s=pull_up.V_ft_s, gamma_rad=0.0, elevator_rad=None, throttle=None, load_factor=1.0)
-    batch = solve_batch(ac, level, h_ft=h_ft)
-    if batch.n_solutions[0] == 0:
+    one = solve_one(ac, level, h_ft)
+    if one.chosen is None:
         return None
-    return float((pull_up.elevator_rad - batch.elevator_rad[0]) / (spec.load_factor - 1.0))
-
-
-def _unknown_values(spec: TrimSpec, b: BatchTrim) -> list[float]:
-    """The preferred solution's two unknowns (first condition of `b`), in the spec's order."""
-    columns = {"V": b.V_ft_s, "gamma": b.gamma_rad, "elevator": b.elevator_rad, "throttle": b.throttle}
-    return [float(columns[name][0]) for name in spec.unknowns]
+    return float((pull_up.elevator_rad - one.chosen[1]) / (spec.load_factor - 1.0))
 
 
 # --- many conditions at once -------------------------------------------------------------------------------------
@@ -478,16 +532,17 @@ def _annotate(ac: Aircraft, rows: TrimRows, parts: list[BatchTrim], c: dict[str,
     warnings: list[tuple[str, ...]] = list(rows.warnings)
     others: list[tuple[TrimPoint, ...]] = list(rows.other_solutions)
     flagged = _flagged(ac, c, rows.static_margin, rows.n_solutions) & rows.solved
-    for i in np.flatnonzero(flagged | ~rows.solved):
-        spec_i, x_i = rows.spec_of(int(i)), float(rows.x_cm[i])
+    for i in np.flatnonzero(flagged | ~rows.solved).tolist():
         if not rows.solved[i]:
-            ac_i = ac.with_cm(x_i)
-            reasons[i] = str(explain_no_trim(ac_i, spec_i, rows.h_ft, best_point[i], best_residual[i],
+            ac_i = ac.with_cm(float(rows.x_cm[i]))
+            reasons[i] = str(explain_no_trim(ac_i, rows.spec_of(i), rows.h_ft, best_point[i], best_residual[i],
                                              bool(reverse[i])))
             continue
-        point = rows.point(int(i))
+        point = rows.point(i)
         assert point is not None
-        others[i] = tuple(_point(ac, spec_i, u, x_i, rho) for u in others_u[i])
+        if len(others_u[i]):  # (the spec of the row only where it is needed: making one checks it)
+            spec_i, x_i = rows.spec_of(i), float(rows.x_cm[i])
+            others[i] = tuple(_point(ac, spec_i, u, x_i, rho) for u in others_u[i])
         found = _warnings(ac, point, float(rows.static_margin[i]))
         warnings[i] = tuple(found + ([_others_warning(ac, rows.kind[i], others[i])] if others[i] else []))
     return replace(rows, reason=tuple(reasons), warnings=tuple(warnings), other_solutions=tuple(others))

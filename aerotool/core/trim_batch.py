@@ -4,9 +4,10 @@ A trim fixes two of (V, gamma, elevator, throttle) and solves the three equation
 for alpha and the other two. The solver is a damped Newton iteration
 (:mod:`aerotool.core.trim_newton`) run on all conditions and on a fan of starting angles
 of attack at once (:mod:`aerotool.core.trim_starts`; numpy arrays of shape (conditions,
-starts, 3)); the Jacobian is exact, by complex step. Every converged, distinct root in
-the physical domain is kept, so the two level-flight solutions at a given power (fast
-and slow) are both found; the one a pilot would fly is reported first.
+starts, 3)); the Jacobian is exact, written out (:func:`aerotool.core.dynamics.trim_jacobian`).
+Every converged, distinct root in the physical domain is kept, so the two level-flight
+solutions at a given power (fast and slow) are both found; the one a pilot would fly is
+reported first.
 """
 
 from __future__ import annotations
@@ -18,10 +19,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from aerotool.core import aero as ae
 from aerotool.core.aircraft import Aircraft
-from aerotool.core.dynamics import trim_residuals
+from aerotool.core.dynamics import trim_jacobian, trim_residuals
 from aerotool.core.trim_domain import MACH_08_FT_S, RESIDUAL_TOL, STEEP_PATH_RAD, THROTTLE_TOL, in_domain
 from aerotool.core.trim_newton import newton_rows
-from aerotool.core.trim_spec import TrimSpec
+from aerotool.core.trim_spec import VARIABLES, TrimSpec
 from aerotool.core.trim_starts import starts
 
 DISTINCT_RELATIVE = 1e-6
@@ -130,35 +131,51 @@ def solve_batch(
             f = {k: v[rows_idx] for k, v in fixed_flat.items()}
             return _residual(ac, spec, u, f, rho, x_flat[rows_idx])
 
-        u, r = newton_rows(residual_rows, u0.reshape(-1, 3), np.arange(n * s), scale,
-                           lambda v: in_domain(spec, v, False))
-        return _collect(ac, spec, xs, u.reshape(n, s, 3), r.reshape(n, s, 3), scale, rho,
+        def jacobian_rows(u: NDArray, rows_idx: NDArray) -> tuple[NDArray, NDArray]:
+            v = full_vars(spec, u, {k: val[rows_idx] for k, val in fixed_flat.items()})
+            r, J = trim_jacobian(ac, v["V"], v["alpha"], v["gamma"], v["elevator"], v["throttle"], rho,
+                                 spec.exact_moment, x_cm=x_flat[rows_idx], load_factor=spec.load_factor)
+            return r, J[..., columns]
+
+        columns = [0, *(1 + VARIABLES.index(name) for name in spec.unknowns)]
+        u = u0.reshape(-1, 3)
+        r = np.full_like(u, np.nan)
+        used = np.flatnonzero(np.isfinite(u).all(axis=-1))  # the other slots are NaN: never iterated
+        u[used], r[used] = newton_rows(residual_rows, u[used], used, scale, lambda v: in_domain(spec, v, False),
+                                       jacobian_rows)
+        return _collect(ac, spec, xs, u.reshape(n, s, 3), r.reshape(n, s, 3), scale,
                         {k: v[:, 0] for k, v in fixed.items()})
 
 
 def _collect(ac: Aircraft, spec: TrimSpec, xs: NDArray, u: NDArray, r: NDArray, scale: NDArray,
-             rho: float, fixed: dict[str, NDArray]) -> BatchTrim:
-    """The preferred root, the other distinct roots and the closest approach of each condition."""
+             fixed: dict[str, NDArray]) -> BatchTrim:
+    """The preferred root, the other distinct roots and the closest approach of each condition.
+
+    `r` holds the equations at `u` as the iteration left them: the residual of a root is its own.
+    """
     n, s, _ = u.shape
     roots = (np.abs(r) <= RESIDUAL_TOL * scale).all(axis=-1) & in_domain(spec, u, False)
     converged = roots & in_domain(spec, u)
     reverse = roots & ~converged  # equilibria that need negative thrust
-    us, distinct = _distinct_roots(u, converged)
+    order, distinct = _distinct_roots(u, converged)
+    rows = np.arange(n)[:, None]
+    us = u[rows, order]
     n_solutions = distinct.sum(axis=1)
     full = full_vars(spec, us, {k: np.broadcast_to(v[:, None], (n, s)) for k, v in fixed.items()})
     score = _preference(ac, full) + np.where(distinct, 0.0, np.inf)
     best = np.argmin(score, axis=1)
-    pick = np.take_along_axis(us, best[:, None, None], axis=1)[:, 0]
+    pick = us[rows[:, 0], best]
     has = n_solutions > 0
-    chosen = np.where(has[:, None], pick, np.full(3, np.nan))
+    chosen = np.where(has[:, None], pick, np.nan)
     values = full_vars(spec, chosen, fixed)
-    res = np.where(has[:, None], _residual(ac, spec, pick, fixed, rho, xs), np.nan)
+    res = np.where(has[:, None], r[rows[:, 0], order[rows[:, 0], best]], np.nan)
     # closest approach where nothing converged
     norm = np.where(np.isfinite(r).all(axis=-1), np.linalg.norm(r / scale, axis=-1), np.inf)
     norm = np.where(reverse, 0.0, norm)  # a reverse-thrust root is "closest" and explains the failure
     closest = np.argmin(norm, axis=1)
-    others = ([us[i][distinct[i] & (np.arange(s) != best[i])] for i in range(n)] if (n_solutions > 1).any()
-              else [np.empty((0, 3))] * n)
+    others = ([us[i][distinct[i] & (np.arange(s) != best[i])] for i in np.flatnonzero(n_solutions > 1)]
+              if (n_solutions > 1).any() else [])
+    several = iter(others)
     return BatchTrim(
         x_cm=xs,
         V_ft_s=np.asarray(values["V"], dtype=float) * np.ones(n),
@@ -168,22 +185,28 @@ def _collect(ac: Aircraft, spec: TrimSpec, xs: NDArray, u: NDArray, r: NDArray, 
         throttle=np.asarray(values["throttle"], dtype=float) * np.ones(n),
         residual=res,
         n_solutions=n_solutions,
-        best_residual=np.take_along_axis(r, closest[:, None, None], axis=1)[:, 0],
-        best_point=np.take_along_axis(u, closest[:, None, None], axis=1)[:, 0],
-        others=others,
+        best_residual=r[rows[:, 0], closest],
+        best_point=u[rows[:, 0], closest],
+        others=[next(several) if k > 1 else _NONE for k in n_solutions.tolist()],
         reverse_thrust=reverse.any(axis=1),
     )
 
 
+_NONE = np.empty((0, 3))
+_NONE.flags.writeable = False
+
+
 def _distinct_roots(u: NDArray, converged: NDArray) -> tuple[NDArray, NDArray]:
-    """Starts sorted by alpha (converged first) and which of them are distinct roots (near-duplicates dropped)."""
+    """The order of the starts by alpha (converged first) and which of them, so sorted, are distinct roots
+    (near-duplicates dropped)."""
     key = np.where(converged, u[..., 0], np.inf)
     order = np.argsort(key, axis=1)
-    us = np.take_along_axis(u, order[..., None], axis=1)
-    cs = np.take_along_axis(converged, order, axis=1)
+    rows = np.arange(u.shape[0])[:, None]
+    us = u[rows, order]
+    cs = converged[rows, order]
     diff = np.abs(np.diff(us, axis=1)) / (np.abs(us[:, 1:]) + np.array([1.0, 1.0, 1.0]))
     distinct = np.concatenate([cs[:, :1], cs[:, 1:] & (diff.max(axis=-1) > DISTINCT_RELATIVE)], axis=1)
-    return us, distinct
+    return order, distinct
 
 
 def _preference(ac: Aircraft, v: dict[str, NDArray]) -> NDArray:

@@ -18,7 +18,13 @@ from aerotool.core.constants import DEG_PER_RAD, KT_PER_FT_S
 from aerotool.core.errors import NoSolutionError
 from aerotool.core.stall import stall_speed, trimmed_stall_point
 from aerotool.core.trim_batch import solve_batch
-from aerotool.core.trim_domain import ALPHA_DOMAIN_RAD, ELEVATOR_DOMAIN_RAD, GAMMA_DOMAIN_RAD, SPEED_DOMAIN_FT_S
+from aerotool.core.trim_domain import (
+    ALPHA_DOMAIN_RAD,
+    ELEVATOR_DOMAIN_RAD,
+    GAMMA_DOMAIN_RAD,
+    RESIDUAL_TOL,
+    SPEED_DOMAIN_FT_S,
+)
 from aerotool.core.trim_spec import TrimSpec
 
 SCAN_SPEEDS_FT_S = np.geomspace(SPEED_DOMAIN_FT_S[0], SPEED_DOMAIN_FT_S[1], 240)
@@ -56,7 +62,7 @@ def explain_no_trim(ac: Aircraft, spec: TrimSpec, h_ft: float, closest: NDArray,
     with np.errstate(all="ignore"):
         if reverse_thrust:
             return NoSolutionError(_reverse_thrust(ac, spec, closest))
-        closest_text = _closest(spec, closest, residual)
+        closest_text = _closest(ac, spec, closest, residual)
         checks: tuple[Check, ...] = (_pitch_balance, _glide_too_shallow, _below_stall, _too_slow, _too_fast,
                                      _throttle_for_path)
         for check in checks:
@@ -261,8 +267,12 @@ SCAN_CACHE_SIZE = 16
 _SCANS: dict[tuple[object, ...], NDArray] = {}
 
 
-def _closest(spec: TrimSpec, u: NDArray, r: NDArray) -> str:
-    """How close the solver came: the point and the residual of each equation, in words."""
+def _closest(ac: Aircraft, spec: TrimSpec, u: NDArray, r: NDArray) -> str:
+    """How close the solver came: the point and the residual of each equation, in words.
+
+    An equation already satisfied to the solver's tolerance (RESIDUAL_TOL times the weight,
+    or weight times cbar) reads 0: its digits would be rounding noise.
+    """
     if not np.isfinite(r).all():
         return "The solver found no usable starting point."
     names = {"V": ("V", 1.0, "ft/s"), "gamma": ("gamma", DEG_PER_RAD, "deg"),
@@ -271,5 +281,7 @@ def _closest(spec: TrimSpec, u: NDArray, r: NDArray) -> str:
     for value, name in zip(u[1:], spec.unknowns):
         label, factor, unit = names[name]
         parts.append(f"{label} = {value * factor:.4g}{' ' + unit if unit else ''}")
-    return (f"Closest it got ({', '.join(parts)}): residuals {r[0]:.3g} lb along the path, {r[1]:.3g} lb normal "
-            f"to it, {r[2]:.3g} lb*ft in pitch.")
+    tolerance = RESIDUAL_TOL * max(ac.weight_lb, 1.0) * np.array([1.0, 1.0, ac.chord_ft])
+    along, normal, moment = np.where(np.abs(r) <= tolerance, 0.0, r)
+    return (f"Closest it got ({', '.join(parts)}): residuals {along:.3g} lb along the path, {normal:.3g} lb normal "
+            f"to it, {moment:.3g} lb*ft in pitch.")

@@ -17,6 +17,13 @@ MAX_ITER = 60
 """Newton steps at most per row."""
 POLISH_STEPS = 2
 """Steps taken past convergence, towards the rounding floor."""
+POLISH_PROGRESS = 0.5
+"""Past POLISH_STEPS, polishing goes on while each step lowers the scaled residual norm at
+least by this factor: near a close pair of roots (a fold, where the fast and slow
+level-flight speeds meet) Newton's method converges only linearly, and the roots would
+otherwise be left apart by the convergence tolerance rather than by rounding."""
+MAX_POLISH_STEPS = 30
+"""Steps past convergence at most."""
 HALVINGS = 14
 """Step halvings tried before a row counts as stalled."""
 ROUNDING_FLOOR = 1e-14
@@ -27,6 +34,8 @@ COMPLEX_STEP = 1e-30
 
 ResidualRows = Callable[[NDArray, NDArray], NDArray]
 """f(u, rows) -> residuals: u of shape (k, 3) (complex), the rows' indices (k,), result (k, 3)."""
+JacobianRows = Callable[[NDArray, NDArray], tuple[NDArray, NDArray]]
+"""f(u, rows) -> residuals (k, 3) and Jacobian (k, 3, 3), d r_i / d u_j, at real u (k, 3)."""
 
 
 def newton_rows(
@@ -35,15 +44,17 @@ def newton_rows(
     index: NDArray,
     scale: NDArray,
     valid: Callable[[NDArray], NDArray],
+    jacobian_rows: JacobianRows | None = None,
 ) -> tuple[NDArray, NDArray]:
     """Damped Newton on stacked 3-by-3 systems, each row with its own fixed parameters.
 
-    The Jacobian is exact by complex step (J[:, :, j] = Im f(u + i h e_j) / h), and the
-    same three complex evaluations give the residual (their real part, exact to O(h^2)),
-    so every trial point costs one call and an accepted trial already carries the next
-    Jacobian. A step is halved until the scaled residual norm decreases and the iterate
-    stays in the domain. Rows stop when converged (|r| <= RESIDUAL_TOL * scale, then
-    POLISH_STEPS more steps) or stalled.
+    The Jacobian is exact: from `jacobian_rows` when given (the equations' derivatives
+    written out), else by complex step (J[:, :, j] = Im f(u + i h e_j) / h), where the
+    same three complex evaluations give the residual (their real part, exact to O(h^2)).
+    Either way every trial point costs one call and an accepted trial already carries
+    the next Jacobian. A step is halved until the scaled residual norm decreases and the
+    iterate stays in the domain. Rows stop when converged (|r| <= RESIDUAL_TOL * scale,
+    then POLISH_STEPS more steps) or stalled.
 
     Parameters
     ----------
@@ -57,6 +68,8 @@ def newton_rows(
         Units of the three equations (lb, lb, lb*ft) for convergence and step control.
     valid : callable
         u (k, 3) -> bool (k,): inside the domain the iterates must stay in.
+    jacobian_rows : callable, optional
+        The equations and their Jacobian at once, see :data:`JacobianRows`.
 
     Returns
     -------
@@ -66,6 +79,8 @@ def newton_rows(
     eye = np.eye(3)
 
     def evaluate(x: NDArray, rows: NDArray) -> tuple[NDArray, NDArray]:
+        if jacobian_rows is not None:
+            return jacobian_rows(x, rows)
         xc = (x[:, None, :] + 1j * COMPLEX_STEP * eye[None, :, :]).reshape(-1, 3)
         f = residual_rows(xc, np.repeat(rows, 3)).reshape(x.shape[0], 3, 3)
         return f[:, 0, :].real, f.imag.transpose(0, 2, 1) / COMPLEX_STEP
@@ -83,14 +98,19 @@ def newton_rows(
                 break
             J, singular = _safe_jacobian(jac[idx], scale)
             step = _newton_steps(J, r[idx], singular)
+            before = np.linalg.norm(r[idx] / scale, axis=-1)
             new_x, new_r, new_j, accepted = _line_search(evaluate, valid, u[idx], r[idx], J, step, scale, index[idx])
             u[idx], r[idx], jac[idx] = new_x, new_r, new_j
             converged = (np.abs(new_r) <= RESIDUAL_TOL * scale).all(axis=-1)
             polished[idx] += converged
             # past convergence, keep stepping down to the rounding floor (a step that no
-            # longer lowers the residual is refused and ends the row; so does reaching it)
+            # longer lowers the residual is refused and ends the row; so does reaching it),
+            # longer while the steps still halve the residual (a close pair of roots, where
+            # Newton's method converges only linearly)
+            slow = np.linalg.norm(new_r / scale, axis=-1) > POLISH_PROGRESS * before
+            polished_enough = (polished[idx] > POLISH_STEPS) & (slow | (polished[idx] > MAX_POLISH_STEPS))
             at_floor = (np.abs(new_r) <= np.minimum(ROUNDING_FLOOR * scale, 1e-10)).all(axis=-1)
-            active[idx[(polished[idx] > POLISH_STEPS) | at_floor | ~accepted | singular]] = False
+            active[idx[polished_enough | at_floor | ~accepted | singular]] = False
     return u, r
 
 

@@ -14,7 +14,13 @@ import pytest
 
 from aerotool.core.aircraft import Aircraft
 from aerotool.core.atmosphere import Atmosphere, isa_density
-from aerotool.core.dynamics import pivot_derivative, scalar_state_derivative, state_derivative
+from aerotool.core.dynamics import (
+    pivot_derivative,
+    scalar_state_derivative,
+    state_derivative,
+    trim_jacobian,
+    trim_residuals,
+)
 from aerotool.core.trim import trim
 from aerotool.core.trim_spec import TrimSpec
 from aerotool.model.loader import load_aircraft
@@ -200,3 +206,55 @@ def test_pivot_rests_at_its_equilibrium() -> None:
     alpha_e = -(a.CM0 - a.CL0 * 0.1) / (a.CM_alpha - a.CL_alpha * 0.1)
     d = pivot_derivative(ac, [alpha_e, 0.0], 400.0, 2.377e-3)
     assert abs(d[1]) < 1e-12
+
+
+def _complex_step_trim(ac: Aircraft, point: np.ndarray, rho: float, exact: bool, n: float) -> np.ndarray:
+    """d(4.17)/d(alpha, V, gamma, el, th) of trim_residuals by complex step (h = 1e-30), shape (k, 3, 5)."""
+    h = 1e-30
+    columns = []
+    for e in np.eye(5):
+        z = point + 1j * h * e
+        r = trim_residuals(ac, z[:, 1], z[:, 0], z[:, 2], z[:, 3], z[:, 4], rho, exact, load_factor=n)
+        columns.append(np.stack(r, axis=-1).imag / h)
+    return np.stack(columns, axis=-1)
+
+
+@pytest.mark.parametrize("exact", [False, True])
+@pytest.mark.parametrize("n", [1.0, 3.0])
+@pytest.mark.parametrize(("name", "x_cm", "z_cm", "eps_deg"), [
+    ("cessna182", 0.1, 0.05, 0.0), ("transport", -0.25, -0.1, 2.0), ("cessna182-stall", -0.05, 0.03, 1.0),
+])
+def test_trim_jacobian_is_the_complex_step_derivative_of_trim_residuals(name, x_cm, z_cm, eps_deg, exact, n) -> None:
+    """The written-out derivatives of (4.17) (power and thrust models, a table, exact transfer, pull-up q terms)
+    against the complex-step derivative of the residuals, and the residuals themselves against trim_residuals."""
+    ac = _aircraft(name, x_cm, z_cm, eps_deg=eps_deg)
+    power = ac.propulsion.model == "power"
+    rng = np.random.default_rng(11)
+    k = 40
+    point = np.column_stack([
+        rng.uniform(-5, 20, k) * DEG,                                           # alpha (inside the table)
+        rng.uniform(100, 300, k) if power else rng.uniform(300, 800, k),         # V
+        rng.uniform(-10, 10, k) * DEG,                                           # gamma
+        rng.uniform(-15, 5, k) * DEG,                                            # elevator
+        rng.uniform(10, 200, k) if power else rng.uniform(0.05, 1.0, k),        # throttle
+    ])
+    rho = 2.1e-3
+    r, J = trim_jacobian(ac, point[:, 1], point[:, 0], point[:, 2], point[:, 3], point[:, 4], rho, exact, load_factor=n)
+    expected = np.stack(trim_residuals(ac, point[:, 1], point[:, 0], point[:, 2], point[:, 3], point[:, 4], rho,
+                                       exact, load_factor=n), axis=-1)
+    np.testing.assert_allclose(r, expected, rtol=1e-13, atol=1e-9)
+    cs = _complex_step_trim(ac, point, rho, exact, n)
+    tol = np.broadcast_to(1e-12 * np.abs(cs).max(axis=0) + 1e-12, J.shape)  # per equation and variable
+    np.testing.assert_array_less(np.abs(J - cs), tol)
+    # the test can fail: dropping the thrust's speed dependence (dT/dV) from the along-path row is seen
+    T_V = (-ac.propulsion.efficiency * 550 * point[:, 4] / point[:, 1] ** 2 if power
+           else point[:, 4] * ac.propulsion.thrust_slope_lb_s_ft)
+    wrong = J.copy()
+    wrong[:, 0, 1] -= T_V * np.cos(point[:, 0] - ac.propulsion.thrust_angle_rad)
+    assert not (np.abs(wrong - cs) < tol).all()
+
+
+def test_trim_jacobian_outside_a_table_is_no_number() -> None:
+    ac = load_aircraft("cessna182-stall")
+    r, J = trim_jacobian(ac, 150.0, 30 * DEG, 0.0, 0.0, 100.0, 2.377e-3)
+    assert np.isnan(r).all() and np.isnan(J[:, 0]).all()

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from scipy.optimize import brentq, minimize_scalar
 
 from aerotool.core.errors import NoSolutionError
-from aerotool.core.trim import solve_batch, trim
+from aerotool.core.trim import solve_batch, trim, trim_many
 from aerotool.core.trim_spec import TrimSpec
 
 RHO = 2.377e-3
@@ -293,3 +293,62 @@ def test_drag_free_level_flight_is_explained(cessna):
     with pytest.raises(NoSolutionError, match=r"at most 0 hp") as info:
         trim(no_drag, TrimSpec.level(throttle=100.0))
     assert "not enough" not in str(info.value)
+
+
+def test_a_throttle_just_beyond_its_limit_shows_the_digits_that_say_so(cessna, steady_equations):
+    """Issue 12: at 260.18 ft/s level flight needs a hair more than the 230 hp maximum. The warning used to
+    read "throttle = 230 is outside ... [0, 230] hp"; it now shows digits that differ from the limit, and the
+    unit after the value, so that the SI wording (kW) converts the value as well as the limits."""
+    from scipy.optimize import fsolve
+
+    from aerotool.output import units
+
+    V = 260.18
+    _, _, th = fsolve(lambda u: steady_equations(cessna, V, u[0], 0.0, u[1], u[2]), [0.0, 0.0, 200.0], xtol=1e-13)
+    assert 230.0 < th < 230.1  # beyond the limit, by less than the old 4 significant digits could show
+    (warning,) = [w for w in trim(cessna, TrimSpec.level(V_ft_s=V)).warnings if w.startswith("throttle")]
+    m = re.fullmatch(r"throttle = ([0-9.]+) hp is outside the aircraft's limits \[([0-9.]+), ([0-9.]+)\] hp", warning)
+    assert m is not None, warning
+    value, hi = m.group(1), m.group(3)
+    assert float(value) > float(hi) == 230.0 and value != hi
+    assert abs(float(value) - th) <= 0.5 * 10.0 ** -len(value.partition(".")[2])  # th, rounded as shown
+    units.use("si")
+    try:
+        si = units.words(warning)
+    finally:
+        units.use("imperial")
+    m = re.fullmatch(r"throttle = ([0-9.]+) kW is outside the aircraft's limits \[0, ([0-9.]+)\] kW", si)
+    assert m is not None, si
+    assert float(m.group(1)) > float(m.group(2)), si  # still visibly beyond in kW
+    assert float(m.group(2)) == pytest.approx(230.0 * 0.74569987, rel=1e-5)  # 1 hp = 0.74569987 kW
+
+
+@pytest.mark.parametrize(("value", "limits", "decimals", "expected"), [
+    (230.0197, (0.0, 230.0), None, ("230.02", "0", "230.00")),     # 4 significant digits would read 230
+    (340.2, (0.0, 230.0), None, ("340.2", "0", "230")),            # far beyond: as before
+    (16.0042, (-5.0, 16.0), 2, ("16.004", "-5", "16.000")),        # 2 decimals would read 16.00
+    (-5.00004, (-5.0, 16.0), 2, ("-5.00004", "-5.00000", "16")),   # below the lower limit
+    (21.82, (-5.0, 16.0), 2, ("21.82", "-5", "16")),
+])
+def test_a_value_outside_its_limits_is_shown_outside(value, limits, decimals, expected):
+    from aerotool.core.trim import _outside
+
+    assert _outside(value, limits, decimals) == expected
+
+
+def test_a_close_pair_of_roots_is_polished_apart(transport, steady_equations):
+    """Near the transport's speed of least thrust, the throttle of a 300 ft/s trim also holds a speed 0.002 ft/s
+    away: Newton's method converges only linearly there, and polishing two steps past the tolerance left both
+    roots 1e-5 off (300.0025 and 299.9994, found by hypothesis). Polishing on while the steps halve the residual
+    resolves the pair: 300 ft/s comes back to 1e-9 and both roots satisfy (4.17) to rounding."""
+    gamma = 0.1328125 * DEG
+    p = trim(transport, TrimSpec(V_ft_s=300.0, gamma_rad=gamma)).solution
+    back = trim(transport, TrimSpec(throttle=p.throttle, gamma_rad=gamma))
+    speeds = sorted(q.V_ft_s for q in (back.solution, *back.other_solutions))
+    assert len(speeds) == 2 and 0.0 < speeds[1] - speeds[0] < 0.01
+    assert min(abs(s - 300.0) for s in speeds) < 1e-9 * 300.0
+    for q in (back.solution, *back.other_solutions):
+        assert max(abs(v) for v in steady_equations(transport, q.V_ft_s, q.alpha_rad, gamma, q.elevator_rad,
+                                                     q.throttle)) < 1e-9
+    rows = trim_many(transport, TrimSpec(throttle=p.throttle, gamma_rad=gamma))  # the batched solver alike
+    assert min(abs(v - 300.0) for v in [rows.V_ft_s[0], *(q.V_ft_s for q in rows.other_solutions[0])]) < 3e-7
