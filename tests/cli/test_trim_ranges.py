@@ -173,8 +173,8 @@ def test_single_value_with_csv_is_one_row() -> None:
     assert r.exit_code == 0
     rows = list(csv.DictReader(io.StringIO(r.stdout)))
     ref = json.loads(single("cessna182", "--throttle", "100").stdout)
-    # full precision: the single trim and the batch agree to the last bit or two
-    assert len(rows) == 1 and float(rows[0]["alpha_deg"]) == pytest.approx(ref["alpha_deg"], rel=1e-15, abs=0)
+    # full precision: the single trim (solved in floats) and the batch (in arrays) agree to rounding
+    assert len(rows) == 1 and float(rows[0]["alpha_deg"]) == pytest.approx(ref["alpha_deg"], rel=1e-12, abs=0)
 
 
 @pytest.mark.parametrize("args", [
