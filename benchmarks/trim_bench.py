@@ -17,6 +17,7 @@ import time
 from collections.abc import Callable
 
 import numpy as np
+from jsbsim_c182 import c182_ready  # this folder's (the scripts run from here)
 
 from aerotool.core.stability_sweep import stability_sweep
 from aerotool.core.sweep import full_sweep
@@ -37,22 +38,9 @@ def best_of(fn: Callable[[], object], repeat: int = 5) -> float:
 
 def jsbsim_trimmer() -> Callable[[], None] | None:
     """One JSBSim c182 steady trim as a call (None if jsbsim is not installed or its trim fails)."""
-    try:
-        import jsbsim  # type: ignore[import-not-found]
-    except ImportError:
+    fdm = c182_ready()
+    if fdm is None:
         return None
-    fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
-    fdm.set_debug_level(0)
-    fdm.load_model("c182")
-    fdm["ic/h-sl-ft"] = 5000
-    fdm["ic/vc-kts"] = 110
-    fdm["ic/gamma-deg"] = 0
-    fdm.run_ic()
-    fdm["propulsion/set-running"] = -1
-    fdm["fcs/mixture-cmd-norm"] = 1.0
-    fdm["fcs/throttle-cmd-norm"] = 0.8
-    for _ in range(20):
-        fdm.run()
 
     def one() -> None:
         fdm.run_ic()

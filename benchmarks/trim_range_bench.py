@@ -28,6 +28,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from jsbsim_c182 import c182_ready  # this folder's (the scripts run from here)
+
 POINTS = 10_000
 COMMAND = ["trim", "cessna182", "--speed", "100:300:0.02"]
 OUTPUTS = {"csv": ["--csv", "{dir}/rows.csv"], "jsonl": ["--jsonl", "{dir}/rows.jsonl"], "json": ["--json"],
@@ -51,22 +53,9 @@ def jsbsim_trim_seconds(n: int = 20) -> tuple[float, float] | None:
 
     The same measurement as ``benchmarks/trim_bench.py`` (which gives the wall time only).
     """
-    try:
-        import jsbsim  # type: ignore[import-not-found]
-    except ImportError:
+    fdm = c182_ready()
+    if fdm is None:
         return None
-    fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
-    fdm.set_debug_level(0)
-    fdm.load_model("c182")
-    fdm["ic/h-sl-ft"] = 5000
-    fdm["ic/vc-kts"] = 110
-    fdm["ic/gamma-deg"] = 0
-    fdm.run_ic()
-    fdm["propulsion/set-running"] = -1
-    fdm["fcs/mixture-cmd-norm"] = 1.0
-    fdm["fcs/throttle-cmd-norm"] = 0.8
-    for _ in range(20):
-        fdm.run()
     t0, c0 = time.perf_counter(), time.process_time()
     ok = 0
     for _ in range(n):
