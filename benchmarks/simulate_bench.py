@@ -26,12 +26,12 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import shutil
 import statistics
 import subprocess
 import sys
 import time
-from pathlib import Path
+
+from bench_support import aerotool_argv  # this folder's (the scripts run from here)
 
 DURATION_S = 600.0
 JSBSIM_DT_S = 1.0 / 120.0
@@ -75,15 +75,6 @@ for i in range(steps):
     fdm.run()
 print(f"{{fdm.get_sim_time():.3f}} s, {{fdm['velocities/vc-kts']:.1f}} kt, h = {{fdm['position/h-sl-ft']:.0f}} ft")
 """
-
-
-def aerotool_argv() -> list[str]:
-    """The installed console script next to this interpreter, else ``python -m aerotool``."""
-    script = Path(sys.executable).with_name("aerotool")
-    if script.is_file() and os.access(script, os.X_OK):
-        return [str(script)]
-    found = shutil.which("aerotool")
-    return [found] if found else [sys.executable, "-m", "aerotool"]
 
 
 def median_wall(argv: list[str], runs: int) -> float:

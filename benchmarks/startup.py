@@ -18,25 +18,14 @@ from __future__ import annotations
 import argparse
 import os
 import re
-import shutil
 import subprocess
 import sys
 import time
-from pathlib import Path
+
+from bench_support import aerotool_argv  # this folder's (the scripts run from here)
 
 GOAL = 2.0
 COMMAND = ["neutral-point", "cessna182", "--json"]
-
-
-def aerotool_argv() -> list[str]:
-    """The installed console script next to this interpreter, else ``python -m aerotool``."""
-    script = Path(sys.executable).with_name("aerotool")
-    if script.is_file() and os.access(script, os.X_OK):
-        return [str(script)]
-    found = shutil.which("aerotool")
-    if found and Path(found).resolve().parent == Path(sys.executable).resolve().parent:
-        return [found]
-    return [sys.executable, "-m", "aerotool"]
 
 
 def run_env(bytecode: bool) -> dict[str, str]:

@@ -17,7 +17,7 @@ import time
 from collections.abc import Callable
 
 import numpy as np
-from jsbsim_c182 import c182_ready  # this folder's (the scripts run from here)
+from bench_support import c182_ready  # this folder's (the scripts run from here)
 
 from aerotool.core.stability_sweep import stability_sweep
 from aerotool.core.sweep import full_sweep

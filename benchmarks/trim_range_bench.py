@@ -20,32 +20,18 @@ from __future__ import annotations
 import argparse
 import os
 import resource
-import shutil
 import statistics
 import subprocess
-import sys
 import tempfile
 import time
-from pathlib import Path
 
-from jsbsim_c182 import c182_ready  # this folder's (the scripts run from here)
+from bench_support import aerotool_argv, c182_ready  # this folder's (the scripts run from here)
 
 POINTS = 10_000
 COMMAND = ["trim", "cessna182", "--speed", "100:300:0.02"]
 OUTPUTS = {"csv": ["--csv", "{dir}/rows.csv"], "jsonl": ["--jsonl", "{dir}/rows.jsonl"], "json": ["--json"],
            "table": []}
 GOAL = 100.0
-
-
-def aerotool_argv() -> list[str]:
-    """The installed console script next to this interpreter, else ``python -m aerotool``."""
-    script = Path(sys.executable).with_name("aerotool")
-    if script.is_file() and os.access(script, os.X_OK):
-        return [str(script)]
-    found = shutil.which("aerotool")
-    if found and Path(found).resolve().parent == Path(sys.executable).resolve().parent:
-        return [found]
-    return [sys.executable, "-m", "aerotool"]
 
 
 def jsbsim_trim_seconds(n: int = 20) -> tuple[float, float] | None:
@@ -69,13 +55,18 @@ def jsbsim_trim_seconds(n: int = 20) -> tuple[float, float] | None:
 
 
 def timed(argv: list[str], runs: int) -> tuple[float, float]:
-    """Median wall time and median CPU time (user + system, s) of `runs` runs of `argv` (after one warm-up run)."""
-    subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    """Median wall time and median CPU time (user + system, s) of `runs` runs of `argv` (after one warm-up run).
+
+    Bytecode is written (a ``PYTHONDONTWRITEBYTECODE`` of the caller is dropped), so the warm-up
+    caches it as an installed package has it, and no run pays for compiling the sources.
+    """
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
     walls, cpus = [], []
     for _ in range(runs):
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
-        subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
         walls.append(time.perf_counter() - start)
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
