@@ -21,6 +21,7 @@ from __future__ import annotations
 import re
 from contextvars import ContextVar
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any, Literal
 
 System = Literal["imperial", "si"]
@@ -356,13 +357,23 @@ _TEXT_UNITS: tuple[tuple[str, str], ...] = (
 )
 _UNIT = r"(?P<unit>" + "|".join(re.escape(t) for t, _ in _TEXT_UNITS) + r")(?![A-Za-z0-9^*/])"
 _START = r"(?<![A-Za-z0-9_.])"
-_TEXT = re.compile(rf"{_START}(?P<num>{_NUMBER})(?P<sep> ?){_UNIT}")
-_SPAN = re.compile(rf"(?:(?P<open>\[){_START}(?P<low>{_NUMBER})(?P<join>, )(?P<num>{_NUMBER})(?P<close>\])"
-                   rf"|{_START}(?P<low2>{_NUMBER})(?P<join2>\.\.| \.\. | to | and )(?P<num2>{_NUMBER}))"
-                   rf"(?P<sep> ?){_UNIT}")
-"""Two numbers sharing one unit: ``60 to 120 ft/s``, ``[0, 230] hp``, ``20..150 lb/ft^2``."""
-_PER = re.compile(rf"{_START}(?P<num>{_NUMBER})(?P<mid> (?:[A-Za-z]+ )?per ){_UNIT}")
-"""A number per unit: ``0.0003 g per ft/s^2`` (divided by the unit's factor)."""
+@lru_cache(maxsize=1)
+def _patterns() -> tuple[re.Pattern[str], re.Pattern[str], re.Pattern[str], re.Pattern[str]]:
+    """The message patterns, compiled on first use (most runs show imperial units and never need them).
+
+    A number and its unit (``91.2 ft/s``); two numbers sharing one (``60 to 120 ft/s``,
+    ``[0, 230] hp``, ``20..150 lb/ft^2``); a number per unit (``0.0003 g per ft/s^2``); a
+    quoted excerpt of the input (``'-5 lb'``; an apostrophe inside a word, AVL's, is no quote).
+    """
+    text = re.compile(rf"{_START}(?P<num>{_NUMBER})(?P<sep> ?){_UNIT}")
+    span = re.compile(rf"(?:(?P<open>\[){_START}(?P<low>{_NUMBER})(?P<join>, )(?P<num>{_NUMBER})(?P<close>\])"
+                      rf"|{_START}(?P<low2>{_NUMBER})(?P<join2>\.\.| \.\. | to | and )(?P<num2>{_NUMBER}))"
+                      rf"(?P<sep> ?){_UNIT}")
+    per = re.compile(rf"{_START}(?P<num>{_NUMBER})(?P<mid> (?:[A-Za-z]+ )?per ){_UNIT}")
+    quoted = re.compile(r"((?<![A-Za-z0-9])'[^'\n]*'(?![A-Za-z0-9])|\"[^\"\n]*\")")
+    return text, span, per, quoted
+
+
 _TEXT_KIND = dict(_TEXT_UNITS)
 
 
@@ -414,13 +425,12 @@ def words(text: str) -> str:
     """
     if not is_si() or not text:
         return text
-    parts = _QUOTED.split(text)  # quoted input ('-5 lb', as the user typed it) stays as written
+    parts = _patterns()[3].split(text)  # quoted input ('-5 lb', as the user typed it) stays as written
     return "".join(p if i % 2 else _reword(p) for i, p in enumerate(parts))
 
 
 def _reword(text: str) -> str:
-    return _TEXT.sub(_reworded, _SPAN.sub(_reworded_span, _PER.sub(_reworded_per, text)))
+    number, span, per, _ = _patterns()
+    return number.sub(_reworded, span.sub(_reworded_span, per.sub(_reworded_per, text)))
 
 
-_QUOTED = re.compile(r"((?<![A-Za-z0-9])'[^'\n]*'(?![A-Za-z0-9])|\"[^\"\n]*\")")
-"""A quoted excerpt of the input (``'-5 lb'``, ``"90 kt"``); an apostrophe inside a word (AVL's) is not a quote."""
