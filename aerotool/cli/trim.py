@@ -11,6 +11,7 @@ import typer
 
 from aerotool.cli import common, options, ranges
 from aerotool.cli.trim_options import Conditions, TrimGrid, TrimOptions, grid_title, trim_conditions, trim_spec
+from aerotool.core.chunks import chunk_slices
 from aerotool.core.errors import InputError, NoSolutionError
 from aerotool.core.trim import trim as solve_trim
 from aerotool.output import units
@@ -21,8 +22,9 @@ if TYPE_CHECKING:
     from aerotool.output.column_text import Column, Layout
     from aerotool.output.files import Plan
 
-STREAM_ROWS = 10_000
-"""Conditions solved and written per chunk of a range (memory stays flat in the number of points)."""
+STREAM_ROWS = 20_000
+"""Most conditions solved and written per chunk of a range (memory stays flat in the number of points); the
+chunks are of equal size (no small last one: a batch solves faster whole)."""
 
 
 def trim(
@@ -163,8 +165,8 @@ def _batches(cond: Conditions) -> Iterator[tuple[Aircraft, dict[str, float], flo
     for ac, one in zip(cond.variants.aircraft, cond.variants.sets):
         for h in cond.heights.tolist():
             for spec in cond.grid.specs():
-                for start in range(0, cond.grid.size, STREAM_ROWS):
-                    yield ac, one.values, h, spec, slice(start, min(start + STREAM_ROWS, cond.grid.size))
+                for part in chunk_slices(cond.grid.size, STREAM_ROWS, 1):
+                    yield ac, one.values, h, spec, part
 
 
 def _collect(cond: Conditions, outputs: Plan, out: ranges.RowOutputs,

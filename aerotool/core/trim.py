@@ -23,6 +23,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from aerotool.core import aero as ae
 from aerotool.core.aircraft import Aircraft, ThrottleUnit
+from aerotool.core.chunks import solve_chunks
 from aerotool.core.constants import DEG_PER_RAD
 from aerotool.core.dynamics import trim_residuals
 from aerotool.core.errors import ParameterError
@@ -424,8 +425,9 @@ def trim_many(
     x_cm: ArrayLike | None = None,
     h_ft: float = 0.0,
     progress: Progress | None = None,
+    workers: int | None = None,
 ) -> TrimRows:
-    """Trims of many conditions, solved as array computations of :data:`CHUNK` conditions each.
+    """Trims of many conditions, solved as array computations of at most :data:`CHUNK` conditions each.
 
     Parameters
     ----------
@@ -441,6 +443,9 @@ def trim_many(
         Height (ft) for the density.
     progress : callable, optional
         ``progress(done, total)`` in conditions, after each chunk.
+    workers : int, optional
+        Threads solving chunks at once (:func:`aerotool.core.chunks.solve_chunks`); default
+        the usable cores (up to 4) for big batches. The numbers do not depend on it.
 
     Returns
     -------
@@ -453,7 +458,7 @@ def trim_many(
     ------
     ParameterError
         A `varying` key that the spec does not fix, non-finite values, speeds <= 0,
-        negative throttles, or arrays of different lengths.
+        negative throttles, arrays of different lengths, or `workers` below 1.
     """
     xs0 = np.atleast_1d(np.asarray(ac.x_cm if x_cm is None else x_cm, dtype=float))
     if xs0.ndim != 1 or not np.isfinite(xs0).all():
@@ -462,13 +467,10 @@ def trim_many(
     n = max([xs0.size, *(v.size for v in fixed.values())])
     xs = np.broadcast_to(xs0, (n,))
     full = {k: np.broadcast_to(fixed.get(k, np.asarray([v])), (n,)) for k, v in spec.fixed.items()}
-    parts = []
-    for start in range(0, n, CHUNK):
-        part = slice(start, min(start + CHUNK, n))
-        parts.append(solve_batch(ac, spec, x_cm=xs[part], h_ft=h_ft, varying={k: v[part] for k, v in full.items()}))
-        if progress is not None:
-            progress(part.stop, n)
-    return _rows(ac, spec, h_ft, xs.copy(), full, parts)
+    def solve(part: slice) -> BatchTrim:
+        return solve_batch(ac, spec, x_cm=xs[part], h_ft=h_ft, varying={k: v[part] for k, v in full.items()})
+
+    return _rows(ac, spec, h_ft, xs.copy(), full, solve_chunks(n, solve, CHUNK, progress, workers))
 
 
 def _margin(ac: Aircraft, xs: NDArray, alpha_rad: NDArray) -> NDArray:

@@ -110,12 +110,36 @@ def test_height(cessna):
 def test_many_chunks_and_progress(cessna):
     V = np.linspace(90.0, 250.0, 4500)  # three chunks
     calls = []
-    rows = trim_many(cessna, TrimSpec.level(V_ft_s=150.0), {"V_ft_s": V}, progress=lambda d, t: calls.append((d, t)))
+    rows = trim_many(cessna, TrimSpec.level(V_ft_s=150.0), {"V_ft_s": V}, progress=lambda d, t: calls.append((d, t)),
+                     workers=1)
     assert calls[-1] == (4500, 4500) and len(calls) == 3
     assert rows.solved.all()
     for i in (0, 2222, 4499):
         single = trim(cessna, TrimSpec.level(V_ft_s=float(V[i])))
         assert rows.elevator_rad[i] == pytest.approx(single.solution.elevator_rad, rel=1e-10)
+
+
+def test_threads_give_the_same_numbers(cessna, transport):
+    """Chunks solved in threads: every array equal bit for bit to one thread's, every text equal."""
+    V = np.linspace(60.0, 330.0, 4100)  # with a slow branch, rows without a trim and warnings
+    for ac in (cessna, transport):
+        spec = TrimSpec.level(V_ft_s=150.0)
+        one = trim_many(ac, spec, {"V_ft_s": V}, workers=1)
+        calls: list[int] = []
+        many = trim_many(ac, spec, {"V_ft_s": V}, workers=3, progress=lambda d, t, seen=calls: seen.append(d))
+        assert calls == sorted(calls) and calls[-1] == V.size
+        for name in ("V_ft_s", "alpha_rad", "elevator_rad", "throttle", "thrust_lb", "CL", "CD", "residual",
+                     "static_margin", "n_solutions", "solved"):
+            np.testing.assert_array_equal(getattr(many, name), getattr(one, name), err_msg=name)
+        assert many.reason == one.reason and many.warnings == one.warnings and many.kind == one.kind
+        assert [len(o) for o in many.other_solutions] == [len(o) for o in one.other_solutions]
+    assert not one.solved.all() and any(one.warnings)  # the comparison covered both
+
+
+def test_workers_below_one(cessna):
+    with pytest.raises(ParameterError) as info:
+        trim_many(cessna, TrimSpec.level(V_ft_s=150.0), {"V_ft_s": [100.0, 120.0]}, workers=0)
+    assert info.value.parameter == "workers"
 
 
 @pytest.mark.parametrize(("varying", "parameter"), [
