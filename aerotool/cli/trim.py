@@ -18,6 +18,8 @@ from aerotool.output import units
 
 if TYPE_CHECKING:
     from aerotool.core.aircraft import Aircraft
+    from aerotool.core.pull_up_rows import PullUpRows
+    from aerotool.core.trim import TrimRows
     from aerotool.core.trim_spec import TrimSpec
     from aerotool.output.column_text import Column, Layout
     from aerotool.output.files import Plan
@@ -175,7 +177,6 @@ def _collect(cond: Conditions, outputs: Plan, out: ranges.RowOutputs,
 
     The figure is rendered inside the writers' block: if it fails, the streamed files are
     dropped and no existing file changes."""
-    from aerotool.core.pull_up_rows import pull_up_rows
     from aerotool.core.trim import trim_many
     from aerotool.output import trim_view
     from aerotool.output.column_text import column_writers
@@ -197,11 +198,18 @@ def _collect(cond: Conditions, outputs: Plan, out: ranges.RowOutputs,
             tick = None if report is None else (lambda d, t, base=kept.count: report(base + d, total))
             rows = trim_many(ac, spec, {k: v[part] for k, v in grid.varying.items()},
                              None if grid.x_cm is None else grid.x_cm[part], h, progress=tick)
-            cols = trim_view.row_columns(rows, extra, pull_up_rows(ac, rows, h) if grid.pull_up else None)
+            cols = trim_view.row_columns(rows, extra, _pull_up(ac, rows, h) if grid.pull_up else None)
             w.write_columns(cols)
             kept.add(cols, swept)
         png = figure(kept)
     return kept, png
+
+
+def _pull_up(ac: Aircraft, rows: TrimRows, h_ft: float) -> PullUpRows:
+    """The pitch rates and elevator per g of pull-up rows (imported only for them)."""
+    from aerotool.core.pull_up_rows import pull_up_rows
+
+    return pull_up_rows(ac, rows, h_ft)
 
 
 def _finish(ac0: Aircraft, grid: TrimGrid, axes: list[ranges.Axis], kept: _Collected, outputs: Plan,

@@ -41,8 +41,6 @@ from aerotool.core.trim_domain import (
     STEEP_PATH_RAD,
     THROTTLE_TOL,
 )
-from aerotool.core.trim_explain import explain_no_trim
-from aerotool.core.trim_scalar import coefficients, solve_one, thrust_lb
 from aerotool.core.trim_spec import TrimKind, TrimSpec
 
 __all__ = [
@@ -74,10 +72,10 @@ class TrimPoint:
     CL, CD, L_over_D : float
         L_over_D is infinite (or NaN) for a drag-free model.
     residual : tuple of float
-    q_rad_s : float
-        Pitch rate: 0 in steady flight, (n - 1) g / V in a pull-up of load factor n.
         The equations (4.17) at the solution: along-path force (lb), normal force (lb),
         moment about the cm (lb*ft).
+    q_rad_s : float
+        Pitch rate: 0 in steady flight, (n - 1) g / V in a pull-up of load factor n.
     """
 
     V_ft_s: float
@@ -236,10 +234,14 @@ def trim(ac: Aircraft, spec: TrimSpec, h_ft: float = 0.0) -> TrimResult:
     solver's starts, iteration and choice of root, without the cost of array calls, so
     the answer is the row :func:`solve_batch` gives for it (to rounding).
     """
+    from aerotool.core.trim_scalar import solve_one  # (the single trim's modules, not a batch's)
+
     one = solve_one(ac, spec, h_ft)
     rho = one.rho_slug_ft3
     kind = spec.kind
     if one.chosen is None:
+        from aerotool.core.trim_explain import explain_no_trim
+
         raise explain_no_trim(ac, spec, h_ft, np.array(one.best_point), np.array(one.best_residual),
                               one.reverse_thrust)
     solution = _float_point(ac, spec, one.chosen, one.residual)
@@ -256,6 +258,8 @@ def trim(ac: Aircraft, spec: TrimSpec, h_ft: float = 0.0) -> TrimResult:
 def _float_point(ac: Aircraft, spec: TrimSpec, u: tuple[float, float, float],
                  residual: tuple[float, float, float]) -> TrimPoint:
     """The equilibrium at unknowns `u` with its residuals `residual`, as :func:`_point` gives it, in floats."""
+    from aerotool.core.trim_scalar import coefficients, thrust_lb
+
     v = dict(zip(("alpha", *spec.unknowns), u))
     v.update((k, float(x)) for k, x in spec.fixed.items())  # a spec may hold ints: the point has floats
     V, alpha, gamma, el, th = v["V"], v["alpha"], v["gamma"], v["elevator"], v["throttle"]
@@ -288,6 +292,8 @@ def _elevator_per_g(ac: Aircraft, spec: TrimSpec, pull_up: TrimPoint, h_ft: floa
 
     None when level flight at that speed has no trim (the slope is then undefined).
     """
+    from aerotool.core.trim_scalar import solve_one
+
     level = replace(spec, V_ft_s=pull_up.V_ft_s, gamma_rad=0.0, elevator_rad=None, throttle=None, load_factor=1.0)
     one = solve_one(ac, level, h_ft)
     if one.chosen is None:
@@ -374,6 +380,16 @@ class TrimRows:
             throttle=float(self.throttle[i]), thrust_lb=float(self.thrust_lb[i]), CL=float(self.CL[i]),
             CD=float(self.CD[i]), L_over_D=float(self.L_over_D[i]), residual=(float(r[0]), float(r[1]), float(r[2])),
         )
+
+    def points(self, rows: list[int]) -> list[TrimPoint]:
+        """:meth:`point` of each of the solved `rows` (the same numbers, read from the arrays at once)."""
+        idx = np.asarray(rows, dtype=int)
+        names = ("V_ft_s", "alpha_rad", "gamma_rad", "theta_rad", "elevator_rad", "throttle", "thrust_lb", "CL", "CD",
+                 "L_over_D")
+        columns = [getattr(self, k)[idx].tolist() for k in names]
+        residuals = self.residual[idx].tolist()
+        return [TrimPoint(**dict(zip(names, values)), residual=(r[0], r[1], r[2]))
+                for values, r in zip(zip(*columns), residuals)]
 
     def spec_of(self, i: int) -> TrimSpec:
         """The :class:`TrimSpec` of row `i` (its own fixed values)."""
@@ -534,17 +550,20 @@ def _annotate(ac: Aircraft, rows: TrimRows, parts: list[BatchTrim], c: dict[str,
     warnings: list[tuple[str, ...]] = list(rows.warnings)
     others: list[tuple[TrimPoint, ...]] = list(rows.other_solutions)
     flagged = _flagged(ac, c, rows.static_margin, rows.n_solutions) & rows.solved
-    for i in np.flatnonzero(flagged | ~rows.solved).tolist():
-        if not rows.solved[i]:
+    unsolved = np.flatnonzero(~rows.solved).tolist()
+    if unsolved:
+        from aerotool.core.trim_explain import explain_no_trim
+
+        for i in unsolved:
             ac_i = ac.with_cm(float(rows.x_cm[i]))
             reasons[i] = str(explain_no_trim(ac_i, rows.spec_of(i), rows.h_ft, best_point[i], best_residual[i],
                                              bool(reverse[i])))
-            continue
-        point = rows.point(i)
-        assert point is not None
+    shown = np.flatnonzero(flagged).tolist()
+    margins = rows.static_margin[shown].tolist()
+    for i, point, margin in zip(shown, rows.points(shown), margins):
         if len(others_u[i]):  # (the spec of the row only where it is needed: making one checks it)
             spec_i, x_i = rows.spec_of(i), float(rows.x_cm[i])
             others[i] = tuple(_point(ac, spec_i, u, x_i, rho) for u in others_u[i])
-        found = _warnings(ac, point, float(rows.static_margin[i]))
+        found = _warnings(ac, point, margin)
         warnings[i] = tuple(found + ([_others_warning(ac, rows.kind[i], others[i])] if others[i] else []))
     return replace(rows, reason=tuple(reasons), warnings=tuple(warnings), other_solutions=tuple(others))

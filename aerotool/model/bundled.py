@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import difflib
 from collections.abc import Callable
-from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from aerotool.model.errors import AircraftFileError
 from aerotool.model.reading import STDIN
+
+if TYPE_CHECKING:
+    from importlib.resources.abc import Traversable
 
 _PACKAGE = "aerotool.aircraft"
 
@@ -16,15 +19,27 @@ STDIN_DISPLAY = "<stdin>"
 """How standard input (``-``) is named in messages."""
 
 
+def _folder() -> Path | Traversable:
+    """The folder of the bundled files: next to the package's module where it is on disk (every ordinary
+    install), else what :mod:`importlib.resources` finds (which costs a few ms at each start)."""
+    import aerotool.aircraft as package
+
+    origin = getattr(package, "__file__", None)
+    if origin is not None and Path(origin).parent.is_dir():
+        return Path(origin).parent
+    from importlib import resources
+
+    return resources.files(_PACKAGE)
+
+
 def bundled_names() -> list[str]:
     """Names of the bundled aircraft (file stems), sorted."""
-    folder = resources.files(_PACKAGE)
-    return sorted(p.name[: -len(".yaml")] for p in folder.iterdir() if p.name.endswith(".yaml"))
+    return sorted(p.name[: -len(".yaml")] for p in _folder().iterdir() if p.name.endswith(".yaml"))
 
 
 def bundled_path(name: str) -> Path:
     """Path of a bundled aircraft file."""
-    return Path(str(resources.files(_PACKAGE).joinpath(f"{name}.yaml")))
+    return Path(str(_folder().joinpath(f"{name}.yaml")))
 
 
 def _exists(path: Path) -> bool:

@@ -97,10 +97,14 @@ def _reprs(values: np.ndarray) -> list[str]:
     if values.size == 0:
         return []
     if values.size > 16 and values.dtype.itemsize == 8:
-        bits, inverse = np.unique(values.view(np.int64), return_inverse=True)
-        if 2 * bits.size <= values.size:  # residuals, constants, counts: a few distinct values
-            texts = repr(bits.view(values.dtype).tolist())[1:-1].split(", ")
-            return list(map(texts.__getitem__, inverse.ravel().tolist()))
+        raw = values.view(np.int64)
+        if (raw == raw[0]).all():  # a given quantity, the height, the density
+            return [repr(values[:1].tolist()[0])] * values.size
+        if 2 * np.unique(raw[:64]).size <= min(values.size, 64):  # else the sort would not pay: speeds, angles
+            bits, inverse = np.unique(raw, return_inverse=True)
+            if 2 * bits.size <= values.size:  # swept --set values, counts: a few distinct values
+                texts = repr(bits.view(values.dtype).tolist())[1:-1].split(", ")
+                return list(map(texts.__getitem__, inverse.ravel().tolist()))
     return repr(values.tolist())[1:-1].split(", ")
 
 

@@ -7,13 +7,15 @@ contract"). Each command's records live beside its view (``trim_view``, ``sweep_
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from aerotool.core.constants import DEG_PER_RAD
-from aerotool.core.results import CoefficientTable, NeutralPoint
-from aerotool.core.stall import StallPoint
+
+if TYPE_CHECKING:
+    from aerotool.core.results import CoefficientTable, NeutralPoint
+    from aerotool.core.stall import StallPoint
 
 
 def _scalar_or_list(values: np.ndarray) -> Any:

@@ -3,16 +3,19 @@
 from __future__ import annotations
 
 import math
+import statistics
 from collections.abc import Callable, Iterable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from aerotool.core.constants import DEG_PER_RAD
-from aerotool.core.results import CoefficientTable, NeutralPoint
-from aerotool.core.stall import StallPoint
 from aerotool.output.console import stdout_console
 from aerotool.output.records import degrees_as_written
+
+if TYPE_CHECKING:
+    from aerotool.core.results import CoefficientTable, NeutralPoint
+    from aerotool.core.stall import StallPoint
 
 
 def _special(value: float | None) -> str | None:
@@ -81,7 +84,8 @@ def _decimals(finite: list[float], digits: int) -> int | None:
     largest = max((abs(v) for v in finite), default=0.0)
     if largest == 0.0 or (all(v == round(v) for v in finite) and largest < 1e7):
         return 0
-    typical = float(np.median([abs(v) for v in finite if abs(v) >= largest * 1e-12]))
+    # (statistics: np.median imports numpy.ma, 12 ms of a command's start)
+    typical = float(statistics.median([abs(v) for v in finite if abs(v) >= largest * 1e-12]))
     top = math.floor(math.log10(largest))
     if typical < 1e-3 or top >= 7 or math.log10(largest / typical) > SCIENTIFIC_DECADES:
         return None

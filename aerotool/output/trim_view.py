@@ -147,7 +147,10 @@ def csv_columns(extra: Iterable[str] = (), pull_up: bool = False) -> list[str]:
 
 def _as_written(values: np.ndarray, digits: int = DEGREE_DIGITS) -> np.ndarray:
     """Each value rounded to `digits` significant digits through its text (a given 6 deg is 6.0 again)."""
-    return np.array(list(map(float, map(f"{{:.{digits}g}}".format, np.asarray(values, dtype=float).tolist()))))
+    a = np.asarray(values, dtype=float)
+    if a.size > 1 and (a.view(np.int64) == a.view(np.int64)[0]).all():  # given once for every row
+        return np.full(a.size, float(f"{a[0]:.{digits}g}"))
+    return np.array(list(map(float, map(f"{{:.{digits}g}}".format, a.tolist()))))
 
 
 def _degrees(values: np.ndarray, given: bool) -> np.ndarray:
