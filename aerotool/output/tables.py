@@ -157,8 +157,13 @@ def print_tables(*tables: Any) -> None:
 
 def _fit_width(t: Any, console: Any) -> list[Any]:
     cells = getattr(t, "aerotool_cells", None)
-    if cells is None or _natural_width(t, console) <= console.width:
+    if cells is None:
         return [t]
+    _fixed_widths(t, cells)
+    if _natural_width(t, console) <= console.width:
+        return [t]
+    for column in t.columns:  # too wide: split as rich measures
+        column.width = None
     title, headers, _rows, caption, _compact, keys = cells
     lead = list(range(keys))
     groups: list[list[int]] = []
@@ -176,6 +181,19 @@ def _fit_width(t: Any, console: Any) -> list[Any]:
         heading = title if k == 0 else f"{title} (continued, {k + 1} of {len(groups)})"
         parts.append(_subtable(t, cells, cols, heading, caption if k == len(groups) - 1 else None))
     return parts
+
+
+def _fixed_widths(t: Any, cells: Any) -> None:
+    """Give each column of a table of plain cells the width rich would measure for it (its longest line)
+    as a fixed width: rich then draws the same table without measuring every cell twice, once to see
+    whether it fits, once to draw it (a 40-row table costs half as much)."""
+    from rich.cells import cell_len
+
+    _, headers, rows, *_ = cells
+    for j, column in enumerate(t.columns):
+        if column.min_width is not None or column.max_width is not None:
+            continue  # (a column that wraps within bounds keeps rich's measure)
+        column.width = max(cell_len(line) for text in (headers[j], *(r[j] for r in rows)) for line in text.split("\n"))
 
 
 def _natural_width(t: Any, console: Any) -> int:
