@@ -100,7 +100,8 @@ def _reprs(values: np.ndarray) -> list[str]:
         raw = values.view(np.int64)
         if (raw == raw[0]).all():  # a given quantity, the height, the density
             return [repr(values[:1].tolist()[0])] * values.size
-        if 2 * np.unique(raw[:64]).size <= min(values.size, 64):  # else the sort would not pay: speeds, angles
+        sample = np.sort(raw[:64])  # (np.unique without an index would import numpy.ma: 14 ms)
+        if 2 * (1 + np.count_nonzero(sample[1:] != sample[:-1])) <= sample.size:  # else a full sort would not pay
             bits, inverse = np.unique(raw, return_inverse=True)
             if 2 * bits.size <= values.size:  # swept --set values, counts: a few distinct values
                 texts = repr(bits.view(values.dtype).tolist())[1:-1].split(", ")

@@ -195,7 +195,7 @@ def _bode_rows(r: ResponseResult) -> list[list[str]]:
     assert r.bode is not None
     w = r.bode.frequency_rad_s
     marks = sorted({float(m.wn_rad_s) for m in r.model.modes if m.wn_rad_s > 0})
-    picks = set(np.unique(np.linspace(0, w.size - 1, min(BODE_TABLE_ROWS, w.size)).round().astype(int)).tolist())
+    picks = set(np.linspace(0, w.size - 1, min(BODE_TABLE_ROWS, w.size)).round().astype(int).tolist())
     picks |= {int(np.argmin(np.abs(np.log(w / m)))) for m in marks if w.min() <= m <= w.max()}
     shown = sorted(picks, key=lambda i: w[i])
     columns = (w, r.bode.magnitude_db, r.bode.phase_deg)
