@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import statistics
 from collections.abc import Callable, Iterable, Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -84,13 +83,20 @@ def _decimals(finite: list[float], digits: int) -> int | None:
     largest = max((abs(v) for v in finite), default=0.0)
     if largest == 0.0 or (all(v == round(v) for v in finite) and largest < 1e7):
         return 0
-    # (statistics: np.median imports numpy.ma, 12 ms of a command's start)
-    typical = float(statistics.median([abs(v) for v in finite if abs(v) >= largest * 1e-12]))
+    typical = _median([abs(v) for v in finite if abs(v) >= largest * 1e-12])
     top = math.floor(math.log10(largest))
     if typical < 1e-3 or top >= 7 or math.log10(largest / typical) > SCIENTIFIC_DECADES:
         return None
     decimals = digits if typical < 1 else max(digits - 1 - math.floor(math.log10(typical)), 0)
     return min(decimals, max(MAX_SIGNIFICANT - 1 - top, 0))
+
+
+def _median(values: list[float]) -> float:
+    """The median, as :func:`numpy.median` gives it (the mean of the middle two of an even count). Not
+    numpy's own, which imports numpy.ma (12 ms), nor :mod:`statistics` (10 ms): a table is drawn at start-up."""
+    s = sorted(values)
+    mid = len(s) // 2
+    return s[mid] if len(s) % 2 else (s[mid - 1] + s[mid]) / 2
 
 
 def _fixed(decimals: int) -> ColumnFormat:

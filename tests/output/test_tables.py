@@ -10,6 +10,8 @@ import re
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from aerotool.cli.app import app
@@ -112,3 +114,10 @@ def test_csv_has_no_float_residue():
     rows = list(csv.DictReader(io.StringIO(r.stdout)))
     assert {row["gamma_deg"] for row in rows} == {"3.0"}
     assert all(len(row["elevator_deg"]) > 12 for row in rows)  # a solved angle keeps its digits
+
+
+@given(st.lists(st.floats(0.0, 1e9), min_size=1, max_size=60))
+def test_median_is_numpys(values):
+    from aerotool.output.tables import _median
+
+    assert _median(values) == float(np.median(values))
