@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 from aerotool.core import aero as ae
 from aerotool.core.aircraft import Aircraft
 from aerotool.core.dynamics import trim_jacobian, trim_residuals
+from aerotool.core.last_axis import all_last, finite_last, max_last, norm_last
 from aerotool.core.trim_domain import MACH_08_FT_S, RESIDUAL_TOL, STEEP_PATH_RAD, THROTTLE_TOL, in_domain
 from aerotool.core.trim_newton import newton_rows
 from aerotool.core.trim_spec import VARIABLES, TrimSpec
@@ -140,7 +141,7 @@ def solve_batch(
         columns = [0, *(1 + VARIABLES.index(name) for name in spec.unknowns)]
         u = u0.reshape(-1, 3)
         r = np.full_like(u, np.nan)
-        used = np.flatnonzero(np.isfinite(u).all(axis=-1))  # the other slots are NaN: never iterated
+        used = np.flatnonzero(finite_last(u))  # the other slots are NaN: never iterated
         u[used], r[used] = newton_rows(residual_rows, u[used], used, scale, lambda v: in_domain(spec, v, False),
                                        jacobian_rows)
         return _collect(ac, spec, xs, u.reshape(n, s, 3), r.reshape(n, s, 3), scale,
@@ -154,7 +155,7 @@ def _collect(ac: Aircraft, spec: TrimSpec, xs: NDArray, u: NDArray, r: NDArray, 
     `r` holds the equations at `u` as the iteration left them: the residual of a root is its own.
     """
     n, s, _ = u.shape
-    roots = (np.abs(r) <= RESIDUAL_TOL * scale).all(axis=-1) & in_domain(spec, u, False)
+    roots = all_last(np.abs(r) <= RESIDUAL_TOL * scale) & in_domain(spec, u, False)
     converged = roots & in_domain(spec, u)
     reverse = roots & ~converged  # equilibria that need negative thrust
     order, distinct = _distinct_roots(u, converged)
@@ -170,7 +171,7 @@ def _collect(ac: Aircraft, spec: TrimSpec, xs: NDArray, u: NDArray, r: NDArray, 
     values = full_vars(spec, chosen, fixed)
     res = np.where(has[:, None], r[rows[:, 0], order[rows[:, 0], best]], np.nan)
     # closest approach where nothing converged
-    norm = np.where(np.isfinite(r).all(axis=-1), np.linalg.norm(r / scale, axis=-1), np.inf)
+    norm = np.where(finite_last(r), norm_last(r / scale), np.inf)
     norm = np.where(reverse, 0.0, norm)  # a reverse-thrust root is "closest" and explains the failure
     closest = np.argmin(norm, axis=1)
     others = ([us[i][distinct[i] & (np.arange(s) != best[i])] for i in np.flatnonzero(n_solutions > 1)]
@@ -205,7 +206,7 @@ def _distinct_roots(u: NDArray, converged: NDArray) -> tuple[NDArray, NDArray]:
     us = u[rows, order]
     cs = converged[rows, order]
     diff = np.abs(np.diff(us, axis=1)) / (np.abs(us[:, 1:]) + np.array([1.0, 1.0, 1.0]))
-    distinct = np.concatenate([cs[:, :1], cs[:, 1:] & (diff.max(axis=-1) > DISTINCT_RELATIVE)], axis=1)
+    distinct = np.concatenate([cs[:, :1], cs[:, 1:] & (max_last(diff) > DISTINCT_RELATIVE)], axis=1)
     return order, distinct
 
 

@@ -11,6 +11,7 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import NDArray
 
+from aerotool.core.last_axis import all_last, finite_last, norm_last
 from aerotool.core.trim_domain import RESIDUAL_TOL
 
 MAX_ITER = 60
@@ -88,7 +89,7 @@ def newton_rows(
     u = u0.copy()
     r = np.full_like(u, np.nan)
     jac = np.zeros((u.shape[0], 3, 3))
-    active = np.isfinite(u).all(axis=-1)
+    active = finite_last(u)
     polished = np.zeros(u.shape[0], dtype=int)
     with np.errstate(all="ignore"):
         r[active], jac[active] = evaluate(u[active], index[active])
@@ -98,18 +99,18 @@ def newton_rows(
                 break
             J, singular = _safe_jacobian(jac[idx], scale)
             step = _newton_steps(J, r[idx], singular)
-            before = np.linalg.norm(r[idx] / scale, axis=-1)
+            before = norm_last(r[idx] / scale)
             new_x, new_r, new_j, accepted = _line_search(evaluate, valid, u[idx], r[idx], J, step, scale, index[idx])
             u[idx], r[idx], jac[idx] = new_x, new_r, new_j
-            converged = (np.abs(new_r) <= RESIDUAL_TOL * scale).all(axis=-1)
+            converged = all_last(np.abs(new_r) <= RESIDUAL_TOL * scale)
             polished[idx] += converged
             # past convergence, keep stepping down to the rounding floor (a step that no
             # longer lowers the residual is refused and ends the row; so does reaching it),
             # longer while the steps still halve the residual (a close pair of roots, where
             # Newton's method converges only linearly)
-            slow = np.linalg.norm(new_r / scale, axis=-1) > POLISH_PROGRESS * before
+            slow = norm_last(new_r / scale) > POLISH_PROGRESS * before
             polished_enough = (polished[idx] > POLISH_STEPS) & (slow | (polished[idx] > MAX_POLISH_STEPS))
-            at_floor = (np.abs(new_r) <= np.minimum(ROUNDING_FLOOR * scale, 1e-10)).all(axis=-1)
+            at_floor = all_last(np.abs(new_r) <= np.minimum(ROUNDING_FLOOR * scale, 1e-10))
             active[idx[polished_enough | at_floor | ~accepted | singular]] = False
     return u, r
 
@@ -117,7 +118,7 @@ def newton_rows(
 def _safe_jacobian(J: NDArray, scale: NDArray) -> tuple[NDArray, NDArray]:
     """The Jacobians with singular or non-finite ones replaced by the identity, and which those were."""
     eye = np.eye(3)
-    singular = ~np.isfinite(J).all(axis=(1, 2))
+    singular = ~finite_last(J.reshape(J.shape[0], 9))
     J[singular] = eye
     det = np.linalg.det(J / scale[None, :, None])
     singular |= ~np.isfinite(det) | (np.abs(det) < 1e-250)
@@ -160,7 +161,7 @@ def _line_search(
         Each row's accepted point, its residual and Jacobian (the old ones where refused).
     accepted : ndarray of bool
     """
-    norm0 = np.linalg.norm(rx / scale, axis=-1)
+    norm0 = norm_last(rx / scale)
     lam = 1.0
     accepted = np.zeros(x.shape[0], dtype=bool)
     new_x, new_r, new_j = x.copy(), rx.copy(), J.copy()
@@ -172,7 +173,7 @@ def _line_search(
         jt = np.zeros((todo.size, 3, 3))
         if ok.any():
             rt[ok], jt[ok] = evaluate(trial[ok], rows[todo[ok]])
-        nt = np.linalg.norm(rt / scale, axis=-1)
+        nt = norm_last(rt / scale)
         take = np.isfinite(nt) & (nt <= norm0[todo] * (1 - 1e-4 * lam))
         new_x[todo[take]] = trial[take]
         new_r[todo[take]] = rt[take]
