@@ -388,8 +388,8 @@ class TrimRows:
                  "L_over_D")
         columns = [getattr(self, k)[idx].tolist() for k in names]
         residuals = self.residual[idx].tolist()
-        return [TrimPoint(**dict(zip(names, values)), residual=(r[0], r[1], r[2]))
-                for values, r in zip(zip(*columns), residuals)]
+        return [TrimPoint(V, alpha, gamma, theta, el, th, thrust, CL, CD, LD, (r[0], r[1], r[2]))  # (field order)
+                for V, alpha, gamma, theta, el, th, thrust, CL, CD, LD, r in zip(*columns, residuals)]
 
     def spec_of(self, i: int) -> TrimSpec:
         """The :class:`TrimSpec` of row `i` (its own fixed values)."""
