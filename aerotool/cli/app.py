@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import importlib
 import sys
-from typing import Any, Literal
+from typing import Any, Literal, NoReturn
 
 import typer
 from typer.core import TyperGroup
@@ -133,6 +133,12 @@ class _Boundary(TyperGroup):
             if not standalone:
                 raise
             sys.exit(2)
+        except AerotoolError as exc:  # from an eager option's callback (--version), before any command runs
+            label, message, code = translate(exc)
+            error(message, label)
+            if not standalone:
+                raise
+            sys.exit(code)
         except KeyboardInterrupt:
             error("interrupted")
             if not standalone:
@@ -168,7 +174,9 @@ app = typer.Typer(
 
 def _version(value: bool) -> None:
     if value:
-        print(f"aerotool {__version__}")
+        from aerotool.output.files import write_stdout
+
+        write_stdout(f"aerotool {__version__}\n".encode())
         raise typer.Exit()
 
 
@@ -188,8 +196,9 @@ def _terminate(signum: int, frame: Any) -> None:
     raise SystemExit(128 + signum)
 
 
-def main() -> None:
-    """Console-script entry point."""
+def run() -> int:
+    """The command line of ``sys.argv`` as the console script runs it: the exit status, returned
+    (for a program that embeds aerotool, and for tests that look at the process afterwards)."""
     import signal
     import warnings
 
@@ -199,4 +208,55 @@ def main() -> None:
     for name in ("SIGTERM", "SIGHUP"):
         if hasattr(signal, name):
             signal.signal(getattr(signal, name), _terminate)
-    app()
+    try:
+        app()
+    except SystemExit as stop:
+        return _status(stop.code)
+    return 0
+
+
+def _status(code: Any) -> int:
+    """The exit status of a :class:`SystemExit` code, as the interpreter makes it (a message is printed, 1)."""
+    if code is None:
+        return 0
+    if isinstance(code, int):
+        return code
+    print(code, file=sys.stderr)
+    return 1
+
+
+def main() -> NoReturn:
+    """Console-script entry point: :func:`run`, then the end of the process (:func:`_end`)."""
+    _end(run())
+
+
+def _end(status: int) -> NoReturn:
+    """End the process with `status` once the standard streams are flushed, without the interpreter's
+    teardown.
+
+    Freeing every module's objects at exit costs a command tens of milliseconds (numpy's
+    alone some 30 ms) and does nothing for it: each command has closed and put in place its
+    own output files by then. mypy ends its runs the same way. Under coverage measurement,
+    whose data an exit handler writes, the normal exit is kept.
+    """
+    import os
+
+    if "coverage" in sys.modules:
+        sys.exit(status)
+    try:
+        if sys.stdout is not None:
+            sys.stdout.flush()
+    except (OSError, ValueError) as exc:  # what is left in the buffer cannot be written
+        from aerotool.output.console import _silence_stdout
+
+        _silence_stdout()
+        if status == 0:
+            reason = "closed by the reader" if isinstance(exc, BrokenPipeError) else str(exc)
+            error(f"cannot write the results: standard output {reason}")
+            status = 1
+    try:
+        if sys.stderr is not None:
+            sys.stderr.flush()
+    except (OSError, ValueError):
+        pass
+    os._exit(status)

@@ -197,9 +197,9 @@ def test_png_does_not_need_pyplot(tmp_path: Path) -> None:
     out = tmp_path / "a.png"
     code = (
         "import sys\n"
-        "from aerotool.cli.app import main\n"
+        "from aerotool.cli.app import run\n"
         f"sys.argv = ['aerotool', 'coeffs', 'cessna182', '--png', {str(out)!r}, '--json']\n"
-        "try:\n    main()\nexcept SystemExit as e:\n    assert not e.code, e.code\n"
+        "assert run() == 0\n"
         "sys.stderr.write(repr(sorted(m for m in sys.modules if m.startswith('matplotlib.pyplot'))))\n"
     )
     env = {**os.environ, "MPLBACKEND": "TkAgg", "DISPLAY": ""}

@@ -197,8 +197,8 @@ def test_no_trim_exit_1_and_no_files(tmp_path: Path) -> None:
 
 def test_linearize_json_does_not_import_matplotlib(tmp_path: Path) -> None:
     code = ("import sys; sys.argv = ['aerotool', 'linearize', 'cessna182', '--throttle', '100', '--json'];\n"
-            "from aerotool.cli.app import main\n"
-            "try:\n    main()\nexcept SystemExit:\n    pass\n"
+            "from aerotool.cli.app import run\n"
+            "run()\n"
             "print('MATPLOTLIB' if 'matplotlib' in sys.modules else 'LEAN', file=sys.stderr)")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, timeout=120)
     assert json.loads(proc.stdout)["states"] == ["V", "alpha", "theta", "q"]

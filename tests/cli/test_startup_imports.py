@@ -17,12 +17,8 @@ WRAPPER = """
 import json, sys
 out, args = sys.argv[1], sys.argv[2:]
 sys.argv = ["aerotool", *args]
-from aerotool.cli.app import main
-code = 0
-try:
-    main()
-except SystemExit as exc:
-    code = exc.code or 0
+from aerotool.cli.app import run
+code = run()
 with open(out, "w", encoding="utf-8") as fh:
     json.dump({"code": code, "modules": sorted(sys.modules)}, fh)
 """

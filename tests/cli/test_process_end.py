@@ -1,0 +1,53 @@
+"""The console script ends its process without the interpreter's teardown: nothing written is lost,
+and every exit status is the one the command gave."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from aerotool.cli.app import _status
+
+EXE = Path(sys.executable).with_name("aerotool")
+
+
+def aerotool(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([str(EXE), *args], capture_output=True, text=True, timeout=120)
+
+
+def test_everything_written_reaches_the_reader() -> None:
+    """A streamed CSV of 2001 rows and a table in a pipe: every byte arrives before the process ends."""
+    done = aerotool("trim", "cessna182", "--speed", "100:300:0.1", "--csv", "-")
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert len(lines) == 2002 and lines[-1].startswith("True,") and done.stdout.endswith("\n")
+    version = aerotool("--version")
+    assert (version.returncode, version.stdout) == (0, f"aerotool {__import__('aerotool').__version__}\n")
+
+
+@pytest.mark.parametrize(("args", "status"), [
+    (["trim", "cessna182", "--spede", "1"], 2),           # a usage error
+    (["trim", "cessna182", "--glide", "--x-cm", "-0.139"], 1),  # no trim
+    (["neutral-point", "no-such-aircraft"], 2),           # bad input
+    (["handling", "cessna182", "--throttle", "100", "--require-level", "1"], 0),
+])
+def test_exit_statuses_pass_through(args: list[str], status: int) -> None:
+    done = aerotool(*args)
+    assert done.returncode == status, done.stderr
+    assert "Traceback" not in done.stderr
+
+
+def test_the_version_on_a_full_disk_is_one_line_exit_1() -> None:
+    """Written by an eager option's callback, before any command: the boundary still says it in one line."""
+    done = subprocess.run(["bash", "-c", f"'{EXE}' --version > /dev/full"], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 1
+    assert done.stderr == "aerotool: error: cannot write the results to standard output: No space left on device\n"
+
+
+def test_exit_codes_as_the_interpreter_makes_them(capsys: pytest.CaptureFixture[str]) -> None:
+    assert _status(None) == 0 and _status(0) == 0 and _status(3) == 3
+    assert _status("a message") == 1
+    assert capsys.readouterr().err == "a message\n"
