@@ -23,6 +23,7 @@ import json
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
+from json.encoder import encode_basestring_ascii
 from typing import Any, Literal, Union
 
 import numpy as np
@@ -174,17 +175,27 @@ def _json_cells(c: Column, factor: float, throttle_unit: str | None, indent: str
 
     def encode(v: Any) -> str:
         if c.kind == "texts":
-            v = list(v)
-        if c.kind == "json" and isinstance(v, (list, tuple)) and not v:
-            return "[]"  # most rows have no other solutions
+            return _texts(units.record(list(v), throttle_unit), indent)
         if indent is None:
             return json.dumps(clean(units.record(v, throttle_unit)), allow_nan=False, separators=(",", ":"))
         return json.dumps(clean(units.record(v, throttle_unit)), indent=2, allow_nan=False).replace("\n",
                                                                                                    "\n" + indent)
 
-    if c.kind == "json":
-        return [encode(v) for v in c.values]
+    if c.kind == "json":  # most rows have no other solutions
+        return ["[]" if isinstance(v, (list, tuple)) and not v else encode(v) for v in c.values]
     return _distinct(c.values, encode)
+
+
+def _texts(texts: list[str], indent: str | None) -> str:
+    """A list of texts as ``json.dumps`` writes it (compact, or indented at `indent`): each text encoded by
+    json's own string encoder, the list put together here (json.dumps costs ten times more for a row's warnings)."""
+    if not texts:
+        return "[]"
+    items = [encode_basestring_ascii(t) for t in texts]
+    if indent is None:
+        return "[" + ",".join(items) + "]"
+    inner = indent + "  "
+    return "[\n" + inner + (",\n" + inner).join(items) + "\n" + indent + "]"
 
 
 # --- CSV -----------------------------------------------------------------------------------------------------------

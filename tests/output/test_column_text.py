@@ -13,6 +13,8 @@ from collections.abc import Iterator
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from aerotool.core.pull_up_rows import pull_up_rows
 from aerotool.core.trim import trim_many
@@ -91,3 +93,11 @@ def test_texts_are_quoted_and_numbers_keep_every_bit() -> None:
     assert ct.csv_text(names, cols) == csv_lines(names, records)
     assert ct.jsonl_text(cols, layout) == jsonl_lines(records)
     assert ct.json_document({"a": 1}, ct.json_rows(cols, layout)) == json_text({"a": 1, "rows": records}).encode()
+
+
+@given(st.lists(st.text(), max_size=4), st.sampled_from([None, "", "    ", "      "]))
+def test_a_list_of_texts_is_written_as_json_dumps_writes_it(texts, indent):
+    """A row's warnings: compact as in JSON Lines, indented as in a document's rows (any text, any escape)."""
+    expected = (json.dumps(texts, separators=(",", ":")) if indent is None
+                else json.dumps(texts, indent=2).replace("\n", "\n" + indent))
+    assert ct._texts(texts, indent) == expected
