@@ -12,7 +12,9 @@ Usage::
 
 Prints figures; asserts nothing (tests never time anything). The median is printed with
 the CPU time (user + system) of the process, which another busy program on the machine
-disturbs less than the wall time.
+disturbs less than the wall time. JSBSim is timed again just before each run (20 trims), and
+the ratio is the median of the runs' own ratios: a machine whose speed drifts during the
+benchmark (a shared one does, by up to 2x) slows both sides of each ratio alike.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import statistics
 import subprocess
 import tempfile
 import time
+from typing import Any
 
 from bench_support import aerotool_argv, c182_ready  # this folder's (the scripts run from here)
 
@@ -34,14 +37,11 @@ OUTPUTS = {"csv": ["--csv", "{dir}/rows.csv"], "jsonl": ["--jsonl", "{dir}/rows.
 GOAL = 100.0
 
 
-def jsbsim_trim_seconds(n: int = 20) -> tuple[float, float] | None:
-    """Mean wall and CPU time of one JSBSim c182 steady trim (None if jsbsim is not installed).
+def jsbsim_trim_seconds(fdm: Any, n: int = 20) -> tuple[float, float] | None:
+    """Mean wall and CPU time of one JSBSim c182 steady trim over `n` (None if its trim did not converge).
 
     The same measurement as ``benchmarks/trim_bench.py`` (which gives the wall time only).
     """
-    fdm = c182_ready()
-    if fdm is None:
-        return None
     t0, c0 = time.perf_counter(), time.process_time()
     ok = 0
     for _ in range(n):
@@ -54,23 +54,28 @@ def jsbsim_trim_seconds(n: int = 20) -> tuple[float, float] | None:
     return ((time.perf_counter() - t0) / n, (time.process_time() - c0) / n) if ok else None
 
 
-def timed(argv: list[str], runs: int) -> tuple[float, float]:
-    """Median wall time and median CPU time (user + system, s) of `runs` runs of `argv` (after one warm-up run).
+def timed(argv: list[str], runs: int, fdm: Any) -> dict[str, list[float]]:
+    """Wall and CPU times (user + system, s) of `runs` runs of `argv` (after one warm-up run), each after a
+    JSBSim sample (its per-trim wall and CPU time) when `fdm` is given.
 
     Bytecode is written (a ``PYTHONDONTWRITEBYTECODE`` of the caller is dropped), so the warm-up
     caches it as an installed package has it, and no run pays for compiling the sources.
     """
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
-    walls, cpus = [], []
+    out: dict[str, list[float]] = {"wall": [], "cpu": [], "js_wall": [], "js_cpu": []}
     for _ in range(runs):
+        js = None if fdm is None else jsbsim_trim_seconds(fdm)
+        if js is not None:
+            out["js_wall"].append(js[0])
+            out["js_cpu"].append(js[1])
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
         subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
-        walls.append(time.perf_counter() - start)
+        out["wall"].append(time.perf_counter() - start)
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
-        cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
-    return statistics.median(walls), statistics.median(cpus)
+        out["cpu"].append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    return out
 
 
 def main() -> None:
@@ -79,21 +84,24 @@ def main() -> None:
     parser.add_argument("--outputs", default=",".join(OUTPUTS), help="which outputs: csv,jsonl,json,table")
     args = parser.parse_args()
     print(f"aerotool {' '.join(COMMAND)} ({POINTS + 1} trims), whole process, median of {args.runs}:")
-    js = jsbsim_trim_seconds()
-    if js is None:
+    fdm = c182_ready()
+    if fdm is None or jsbsim_trim_seconds(fdm) is None:
         print("JSBSim: not installed (pip install jsbsim) or its trim failed; no comparison")
-    else:
-        budget = js[0] * POINTS / GOAL
-        print(f"JSBSim c182 trim, one: {js[0] * 1e3:.3f} ms wall ({js[1] * 1e3:.3f} ms CPU); x {POINTS} = "
-              f"{js[0] * POINTS:.1f} s; the goal ({GOAL:g}x faster) is a whole run within {budget:.3f} s")
+        fdm = None
     base = aerotool_argv()
+    med = statistics.median
     with tempfile.TemporaryDirectory() as folder:
         for name in args.outputs.split(","):
             argv = [*base, *COMMAND, *(a.format(dir=folder) for a in OUTPUTS[name])]
-            wall, cpu = timed(argv, args.runs)
-            ratio = "" if js is None else (f"   JSBSim x {POINTS} / this: {js[0] * POINTS / wall:6.1f}x wall, "
-                                           f"{js[1] * POINTS / cpu:6.1f}x CPU (goal {GOAL:g}x)")
-            print(f"{name:5s}: median {wall:6.3f} s wall, {cpu:6.3f} s CPU{ratio}")
+            t = timed(argv, args.runs, fdm)
+            line = f"{name:5s}: median {med(t['wall']):6.3f} s wall, {med(t['cpu']):6.3f} s CPU"
+            if t["js_wall"] and len(t["js_wall"]) == len(t["wall"]):
+                wall = med([j * POINTS / w for j, w in zip(t["js_wall"], t["wall"])])
+                cpu = med([j * POINTS / c for j, c in zip(t["js_cpu"], t["cpu"])])
+                line += (f"; JSBSim one trim {med(t['js_wall']) * 1e3:.2f} ms (x {POINTS} = "
+                         f"{med(t['js_wall']) * POINTS:.1f} s); JSBSim x {POINTS} / this: {wall:6.1f}x wall, "
+                         f"{cpu:6.1f}x CPU (goal {GOAL:g}x)")
+            print(line)
 
 
 if __name__ == "__main__":

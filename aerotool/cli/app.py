@@ -227,7 +227,36 @@ def _status(code: Any) -> int:
 
 def main() -> NoReturn:
     """Console-script entry point: :func:`run`, then the end of the process (:func:`_end`)."""
+    _tune_allocator()
     _end(run())
+
+
+HEAP_PAD_BYTES = 64 << 20
+"""Slack that glibc's malloc keeps when its heap grows or shrinks (``M_TOP_PAD``), for the console script."""
+
+
+def _tune_allocator() -> bool:
+    """Let glibc's malloc keep :data:`HEAP_PAD_BYTES` of slack at the top of its heap; whether it was set.
+
+    A batch of trims makes and frees many arrays of a few MB; with the default slack of
+    128 KB the heap is handed back to the system and faulted in again page by page at every
+    one, which costs a 10 000-point range about a fifth of its solve. This is the process's
+    own allocator, so only the console script sets it (not :func:`run`, not the library),
+    only on Linux, and not when the user tunes malloc (any ``MALLOC_*`` variable). The memory
+    stays virtual until used: a run's peak resident size does not grow.
+    """
+    import os
+
+    if not sys.platform.startswith("linux") or any(k.startswith("MALLOC_") for k in os.environ):
+        return False
+    try:
+        import ctypes
+
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):  # not glibc, or no such function
+        return False
+    m_top_pad = -2  # <malloc.h>
+    return bool(mallopt(m_top_pad, HEAP_PAD_BYTES))
 
 
 def _end(status: int) -> NoReturn:

@@ -252,7 +252,12 @@ def _json_rows(columns: Mapping[str, Column], layout: Layout, throttle_unit: str
     indent = None if depth is None else "  " * (depth + 1)
     memo: Memo = {}
     cells = [_json_cells(columns[name], factor[k], throttle_unit, indent, memo) for name, k in zip(names, value_keys)]
-    return list(map(_template(layout, keys, depth).__mod__, zip(*cells)))
+    n = len(cells[0])
+    same = [c.count(c[0]) == n for c in cells]  # given quantities, the height, most flags: written into the template
+    template = _template(layout, keys, depth) % tuple(c[0].replace("%", "%%") if k else "%s"
+                                                      for c, k in zip(cells, same))
+    varying = [c for c, k in zip(cells, same) if not k]
+    return list(map(template.__mod__, zip(*varying))) if varying else [template % ()] * n
 
 
 def jsonl_text(columns: Mapping[str, Column], layout: Layout, throttle_unit: str | None = None) -> bytes:
