@@ -145,30 +145,36 @@ def _point(ac: Aircraft, spec: TrimSpec, u: np.ndarray, x_cm: float, rho: float)
 
 def _warnings(ac: Aircraft, p: TrimPoint, margin: float) -> list[str]:
     """What to be careful about at a trim: outside the file's limits or the model's validity, unstable."""
+    return _point_warnings(ac, p.alpha_rad, p.elevator_rad, p.throttle, p.gamma_rad, p.V_ft_s, p.CL, margin)
+
+
+def _point_warnings(ac: Aircraft, alpha_rad: float, elevator_rad: float, throttle: float, gamma_rad: float,
+                    V_ft_s: float, CL: float, margin: float) -> list[str]:
+    """:func:`_warnings` of a trim given by its numbers (rows of a batch need no :class:`TrimPoint` for it)."""
     lim = ac.limits
     d = DEG_PER_RAD
     out = []
-    if not lim.alpha_rad[0] <= p.alpha_rad <= lim.alpha_rad[1]:
+    if not lim.alpha_rad[0] <= alpha_rad <= lim.alpha_rad[1]:
         beyond = (" (beyond stall: the linear lift model does not hold there)"
-                  if p.alpha_rad > lim.alpha_rad[1] and ac.aero.table is None else "")
-        value, lo, hi = _outside(p.alpha_rad * d, (lim.alpha_rad[0] * d, lim.alpha_rad[1] * d), decimals=2)
+                  if alpha_rad > lim.alpha_rad[1] and ac.aero.table is None else "")
+        value, lo, hi = _outside(alpha_rad * d, (lim.alpha_rad[0] * d, lim.alpha_rad[1] * d), decimals=2)
         out.append(f"alpha = {value} deg is outside the aircraft's limits [{lo}, {hi}] deg{beyond}")
-    if not lim.elevator_rad[0] <= p.elevator_rad <= lim.elevator_rad[1]:
-        value, lo, hi = _outside(p.elevator_rad * d, (lim.elevator_rad[0] * d, lim.elevator_rad[1] * d), decimals=2)
+    if not lim.elevator_rad[0] <= elevator_rad <= lim.elevator_rad[1]:
+        value, lo, hi = _outside(elevator_rad * d, (lim.elevator_rad[0] * d, lim.elevator_rad[1] * d), decimals=2)
         out.append(f"elevator = {value} deg is outside the aircraft's limits [{lo}, {hi}] deg")
-    if lim.throttle is not None and not lim.throttle[0] - THROTTLE_TOL <= p.throttle <= lim.throttle[1] + THROTTLE_TOL:
+    if lim.throttle is not None and not lim.throttle[0] - THROTTLE_TOL <= throttle <= lim.throttle[1] + THROTTLE_TOL:
         unit = ac.propulsion.throttle_unit
-        value, lo, hi = _outside(p.throttle, lim.throttle)
+        value, lo, hi = _outside(throttle, lim.throttle)
         out.append(f"throttle = {value}{' hp' if unit == 'hp' else ''} is outside the aircraft's limits "
                    f"[{lo}, {hi}] {unit}")
-    if abs(p.gamma_rad) > STEEP_PATH_RAD:
-        out.append(f"gamma = {p.gamma_rad * d:.1f} deg: a steep {'climb' if p.gamma_rad > 0 else 'dive'}, "
+    if abs(gamma_rad) > STEEP_PATH_RAD:
+        out.append(f"gamma = {gamma_rad * d:.1f} deg: a steep {'climb' if gamma_rad > 0 else 'dive'}, "
                    "far from the conditions the aerodynamic data describe")
-    if p.V_ft_s > MACH_08_FT_S:
-        out.append(f"V = {p.V_ft_s:.0f} ft/s is above Mach 0.8 at sea level: the incompressible "
+    if V_ft_s > MACH_08_FT_S:
+        out.append(f"V = {V_ft_s:.0f} ft/s is above Mach 0.8 at sea level: the incompressible "
                    "aerodynamic model does not hold there")
-    if p.CL < 0:
-        out.append(f"CL = {p.CL:.4f} is negative: this equilibrium flies with negative lift")
+    if CL < 0:
+        out.append(f"CL = {CL:.4f} is negative: this equilibrium flies with negative lift")
     if margin < -1e-12:
         out.append(f"the cg is behind the neutral point (static margin {margin:.4f} cbar): "
                    "this trim is statically unstable")
@@ -381,16 +387,6 @@ class TrimRows:
             CD=float(self.CD[i]), L_over_D=float(self.L_over_D[i]), residual=(float(r[0]), float(r[1]), float(r[2])),
         )
 
-    def points(self, rows: list[int]) -> list[TrimPoint]:
-        """:meth:`point` of each of the solved `rows` (the same numbers, read from the arrays at once)."""
-        idx = np.asarray(rows, dtype=int)
-        names = ("V_ft_s", "alpha_rad", "gamma_rad", "theta_rad", "elevator_rad", "throttle", "thrust_lb", "CL", "CD",
-                 "L_over_D")
-        columns = [getattr(self, k)[idx].tolist() for k in names]
-        residuals = self.residual[idx].tolist()
-        return [TrimPoint(V, alpha, gamma, theta, el, th, thrust, CL, CD, LD, (r[0], r[1], r[2]))  # (field order)
-                for V, alpha, gamma, theta, el, th, thrust, CL, CD, LD, r in zip(*columns, residuals)]
-
     def spec_of(self, i: int) -> TrimSpec:
         """The :class:`TrimSpec` of row `i` (its own fixed values)."""
         columns = {"V_ft_s": self.V_ft_s, "gamma_rad": self.gamma_rad, "elevator_rad": self.elevator_rad,
@@ -559,11 +555,12 @@ def _annotate(ac: Aircraft, rows: TrimRows, parts: list[BatchTrim], c: dict[str,
             reasons[i] = str(explain_no_trim(ac_i, rows.spec_of(i), rows.h_ft, best_point[i], best_residual[i],
                                              bool(reverse[i])))
     shown = np.flatnonzero(flagged).tolist()
-    margins = rows.static_margin[shown].tolist()
-    for i, point, margin in zip(shown, rows.points(shown), margins):
+    values = zip(*(a[shown].tolist() for a in (rows.alpha_rad, rows.elevator_rad, rows.throttle, rows.gamma_rad,
+                                               rows.V_ft_s, rows.CL, rows.static_margin)))
+    for i, (alpha, el, th, gamma, V, CL, margin) in zip(shown, values):
         if len(others_u[i]):  # (the spec of the row only where it is needed: making one checks it)
             spec_i, x_i = rows.spec_of(i), float(rows.x_cm[i])
             others[i] = tuple(_point(ac, spec_i, u, x_i, rho) for u in others_u[i])
-        found = _warnings(ac, point, margin)
+        found = _point_warnings(ac, alpha, el, th, gamma, V, CL, margin)
         warnings[i] = tuple(found + ([_others_warning(ac, rows.kind[i], others[i])] if others[i] else []))
     return replace(rows, reason=tuple(reasons), warnings=tuple(warnings), other_solutions=tuple(others))

@@ -153,11 +153,3 @@ def test_bad_conditions_name_the_parameter(cessna, varying, parameter):
         trim_many(cessna, TrimSpec(V_ft_s=150.0, gamma_rad=0.0), varying)
     assert info.value.parameter == parameter
 
-
-def test_points_read_at_once_are_point_by_point(cessna):
-    V = np.linspace(90.0, 320.0, 40)
-    rows = trim_many(cessna, TrimSpec.level(V_ft_s=150.0), {"V_ft_s": V})
-    solved = np.flatnonzero(rows.solved).tolist()
-    assert len(solved) > 30
-    assert rows.points(solved) == [rows.point(i) for i in solved]
-    assert all(isinstance(p.V_ft_s, float) and isinstance(p.residual[0], float) for p in rows.points(solved))
