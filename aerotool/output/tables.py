@@ -167,7 +167,7 @@ def _fit_width(t: Any, console: Any) -> list[Any]:
         return [t]
     _fixed_widths(t, cells)
     if _natural_width(t, console) <= console.width:
-        return [t]
+        return [_one_row(t, cells)]
     for column in t.columns:  # too wide: split as rich measures
         column.width = None
     title, headers, _rows, caption, _compact, keys = cells
@@ -200,6 +200,19 @@ def _fixed_widths(t: Any, cells: Any) -> None:
         if column.min_width is not None or column.max_width is not None:
             continue  # (a column that wraps within bounds keeps rich's measure)
         column.width = max(cell_len(line) for text in (headers[j], *(r[j] for r in rows)) for line in text.split("\n"))
+
+
+def _one_row(t: Any, cells: Any) -> Any:
+    """The same table drawn from one row of multi-line cells (each column's cells joined by newlines) where
+    every column has its fixed width and every cell is one line: the same lines, drawn in half the time
+    (rich lays out each cell on its own)."""
+    title, headers, rows, caption, compact, keys = cells
+    if len(rows) < 2 or any("\n" in c for r in rows for c in r) or any(c.width is None for c in t.columns):
+        return t
+    one = table(title, headers, [["\n".join(column) for column in zip(*rows)]], caption, compact, keys)
+    for new, old in zip(one.columns, t.columns):
+        new.justify, new.width = old.justify, old.width
+    return one
 
 
 def _natural_width(t: Any, console: Any) -> int:
