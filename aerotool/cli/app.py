@@ -227,8 +227,27 @@ def _status(code: Any) -> int:
 
 def main() -> NoReturn:
     """Console-script entry point: :func:`run`, then the end of the process (:func:`_end`)."""
+    _one_blas_thread()
     _tune_allocator()
     _end(run())
+
+
+_BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def _one_blas_thread() -> bool:
+    """Ask numpy's BLAS for one thread (before numpy is imported); whether it was asked.
+
+    aerotool's linear algebra is on 3x3 to 6x6 matrices (stacked for batches), where BLAS
+    threads never help; starting them costs every command about 0.1 s of processor time
+    at numpy's import. A thread count the user set (any of :data:`_BLAS_THREADS`) is kept.
+    """
+    import os
+
+    if "numpy" in sys.modules or any(name in os.environ for name in _BLAS_THREADS):
+        return False
+    os.environ["OPENBLAS_NUM_THREADS"] = "1"
+    return True
 
 
 HEAP_PAD_BYTES = 64 << 20

@@ -51,3 +51,33 @@ def test_exit_codes_as_the_interpreter_makes_them(capsys: pytest.CaptureFixture[
     assert _status(None) == 0 and _status(0) == 0 and _status(3) == 3
     assert _status("a message") == 1
     assert capsys.readouterr().err == "a message\n"
+
+
+def _probe(code: str, env: dict[str, str]) -> str:
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, env=env)
+    assert done.returncode == 0, done.stderr
+    return done.stdout.strip()
+
+
+def _env_without(*prefixes: str) -> dict[str, str]:
+    import os
+
+    return {k: v for k, v in os.environ.items() if not k.startswith(prefixes)}
+
+
+def test_one_blas_thread_unless_the_user_chose() -> None:
+    code = ("import os; from aerotool.cli.app import _one_blas_thread; "
+            "print(_one_blas_thread(), os.environ.get('OPENBLAS_NUM_THREADS'))")
+    clean = _env_without("OPENBLAS_", "GOTO_", "OMP_", "MKL_")
+    assert _probe(code, clean) == "True 1"
+    assert _probe(code, {**clean, "OMP_NUM_THREADS": "3"}) == "False None"
+    late = "import numpy, os; from aerotool.cli.app import _one_blas_thread; print(_one_blas_thread())"
+    assert _probe(late, clean) == "False"  # too late once numpy is loaded: nothing is changed
+
+
+def test_the_allocator_is_tuned_only_where_the_user_did_not() -> None:
+    code = "from aerotool.cli.app import _tune_allocator; print(_tune_allocator())"
+    clean = _env_without("MALLOC_")
+    glibc = sys.platform.startswith("linux") and __import__("platform").libc_ver()[0] == "glibc"
+    assert _probe(code, clean) == str(glibc)
+    assert _probe(code, {**clean, "MALLOC_ARENA_MAX": "2"}) == "False"
