@@ -1,5 +1,5 @@
-"""``python -m aerotool``."""
+"""``python -m aerotool``: the console script."""
 
-from aerotool.cli.app import main
+from aerotool.cli.process import console
 
-main()
+console()

@@ -103,51 +103,83 @@ class _Boundary(TyperGroup):
             raise typer.Exit(code) from None
         except _CLICK_FLOW:
             raise
-        except BrokenPipeError:  # the reader went away while click wrote (a subcommand's --help | head)
-            from aerotool.output.console import _silence_stdout
-
-            _silence_stdout()
-            error("cannot write the results: standard output was closed by the reader")
+        except OSError as exc:
+            if not _help_write_failed(exc):
+                raise _bug(exc) from None
             raise typer.Exit(1) from None
         except Exception as exc:  # a bug: one line, not a traceback (unless asked for)
             import os
 
             if os.environ.get(DEBUG_ENV):
                 raise
-            error(f"{type(exc).__name__}: {excerpt(str(exc), 200)} (a bug in aerotool: please report it; "
-                  f"{DEBUG_ENV}=1 shows the traceback)", "internal error")
-            raise typer.Exit(1) from None
+            raise _bug(exc) from None
 
     def main(self, *args: Any, **kwargs: Any) -> Any:
         standalone = kwargs.pop("standalone_mode", True)
         try:
             rv = super().main(*args, **{**kwargs, "standalone_mode": False})
-        except UsageError as exc:
-            if type(exc).__name__ == "NoArgsIsHelpError":  # a bare group (`aerotool aircraft`): its help, exit 0
-                if not standalone:
-                    raise
-                sys.exit(0)
-            ctx = getattr(exc, "ctx", None)
-            hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
-            error(f"{exc.format_message()}{hint}")  # type: ignore[attr-defined]
-            if not standalone:
-                raise
-            sys.exit(2)
-        except AerotoolError as exc:  # from an eager option's callback (--version), before any command runs
-            label, message, code = translate(exc)
-            error(message, label)
+        except (UsageError, AerotoolError, OSError, KeyboardInterrupt) as exc:
+            code = _before_the_command(exc)
             if not standalone:
                 raise
             sys.exit(code)
-        except KeyboardInterrupt:
-            error("interrupted")
-            if not standalone:
-                raise
-            sys.exit(130)
         # without standalone mode, click returns an Exit's code instead of exiting
         if standalone:
             sys.exit(rv if isinstance(rv, int) else 0)
         return rv
+
+
+def _before_the_command(exc: BaseException) -> int:
+    """Say in one line what ended a run while its options were read (the exit status); re-raise what is not ours.
+
+    A usage error (2; a bare group's help is 0), an error of an option's callback such as
+    ``--version`` writing to a full disk, click failing to write ``--help`` (1), an interrupt (130).
+    """
+    if isinstance(exc, UsageError):
+        if type(exc).__name__ == "NoArgsIsHelpError":  # a bare group (`aerotool aircraft`): its help, exit 0
+            return 0
+        ctx = getattr(exc, "ctx", None)
+        hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
+        error(f"{exc.format_message()}{hint}")  # type: ignore[attr-defined]
+        return 2
+    if isinstance(exc, AerotoolError):
+        label, message, code = translate(exc)
+        error(message, label)
+        return code
+    if isinstance(exc, OSError):
+        if not _help_write_failed(exc):
+            raise exc
+        return 1
+    error("interrupted")
+    return 130
+
+
+_WRITE_ERRNOS = frozenset({"EPIPE", "ENOSPC", "EIO", "EFBIG", "EDQUOT", "EBADF"})
+"""Errors of a write to standard output (a closed pipe, a full disk, a closed descriptor)."""
+
+
+def _help_write_failed(exc: OSError) -> bool:
+    """Say in one line that click could not write help or usage to stdout (its own writes are not ours: they
+    raise OSError); False for any other OSError (a bug)."""
+    import errno
+
+    if exc.errno is None or errno.errorcode.get(exc.errno) not in _WRITE_ERRNOS:
+        return False
+    from aerotool.output.console import _silence_stdout
+
+    _silence_stdout()
+    if isinstance(exc, BrokenPipeError):
+        error("cannot write the results: standard output was closed by the reader")
+    else:
+        error(f"cannot write the results to standard output: {exc.strerror or exc}")
+    return True
+
+
+def _bug(exc: BaseException) -> typer.Exit:
+    """Say in one line that `exc` is a bug in aerotool; the exit to raise."""
+    error(f"{type(exc).__name__}: {excerpt(str(exc), 200)} (a bug in aerotool: please report it; "
+          f"{DEBUG_ENV}=1 shows the traceback)", "internal error")
+    return typer.Exit(1)
 
 
 app = typer.Typer(
@@ -226,85 +258,9 @@ def _status(code: Any) -> int:
 
 
 def main() -> NoReturn:
-    """Console-script entry point: :func:`run`, then the end of the process (:func:`_end`)."""
-    _one_blas_thread()
-    _tune_allocator()
-    _end(run())
+    """The command line of ``sys.argv``, ending in :class:`SystemExit` with its status (as a typer app does).
 
-
-_BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
-
-
-def _one_blas_thread() -> bool:
-    """Ask numpy's BLAS for one thread (before numpy is imported); whether it was asked.
-
-    aerotool's linear algebra is on 3x3 to 6x6 matrices (stacked for batches), where BLAS
-    threads never help; starting them costs every command about 0.1 s of processor time
-    at numpy's import. A thread count the user set (any of :data:`_BLAS_THREADS`) is kept.
+    The console script is :func:`aerotool.cli.process.console`: the same, in a process set up
+    and ended for speed.
     """
-    import os
-
-    if "numpy" in sys.modules or any(name in os.environ for name in _BLAS_THREADS):
-        return False
-    os.environ["OPENBLAS_NUM_THREADS"] = "1"
-    return True
-
-
-HEAP_PAD_BYTES = 64 << 20
-"""Slack that glibc's malloc keeps when its heap grows or shrinks (``M_TOP_PAD``), for the console script."""
-
-
-def _tune_allocator() -> bool:
-    """Let glibc's malloc keep :data:`HEAP_PAD_BYTES` of slack at the top of its heap; whether it was set.
-
-    A batch of trims makes and frees many arrays of a few MB; with the default slack of
-    128 KB the heap is handed back to the system and faulted in again page by page at every
-    one, which costs a 10 000-point range about a fifth of its solve. This is the process's
-    own allocator, so only the console script sets it (not :func:`run`, not the library),
-    only on Linux, and not when the user tunes malloc (any ``MALLOC_*`` variable). The memory
-    stays virtual until used: a run's peak resident size does not grow.
-    """
-    import os
-
-    if not sys.platform.startswith("linux") or any(k.startswith("MALLOC_") for k in os.environ):
-        return False
-    try:
-        import ctypes
-
-        mallopt = ctypes.CDLL(None).mallopt
-    except (OSError, AttributeError):  # not glibc, or no such function
-        return False
-    m_top_pad = -2  # <malloc.h>
-    return bool(mallopt(m_top_pad, HEAP_PAD_BYTES))
-
-
-def _end(status: int) -> NoReturn:
-    """End the process with `status` once the standard streams are flushed, without the interpreter's
-    teardown.
-
-    Freeing every module's objects at exit costs a command tens of milliseconds (numpy's
-    alone some 30 ms) and does nothing for it: each command has closed and put in place its
-    own output files by then. mypy ends its runs the same way. Under coverage measurement,
-    whose data an exit handler writes, the normal exit is kept.
-    """
-    import os
-
-    if "coverage" in sys.modules:
-        sys.exit(status)
-    try:
-        if sys.stdout is not None:
-            sys.stdout.flush()
-    except (OSError, ValueError) as exc:  # what is left in the buffer cannot be written
-        from aerotool.output.console import _silence_stdout
-
-        _silence_stdout()
-        if status == 0:
-            reason = "closed by the reader" if isinstance(exc, BrokenPipeError) else str(exc)
-            error(f"cannot write the results: standard output {reason}")
-            status = 1
-    try:
-        if sys.stderr is not None:
-            sys.stderr.flush()
-    except (OSError, ValueError):
-        pass
-    os._exit(status)
+    sys.exit(run())
