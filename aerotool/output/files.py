@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 import csv
+import errno
 import io
 import json
 import math
@@ -80,7 +81,7 @@ def write_stdout(data: bytes) -> None:
         stream.flush()
         buffer = getattr(stream, "buffer", None)
         if buffer is not None:
-            buffer.write(data)
+            _write_all(buffer, data)
             buffer.flush()
         else:  # a text-only stream (tests capture stdout so)
             stream.write(data.decode())
@@ -89,6 +90,17 @@ def write_stdout(data: bytes) -> None:
         raise OutputError("cannot write the results: standard output was closed by the reader") from None
     except (OSError, ValueError) as exc:
         raise OutputError(f"cannot write the results to standard output: {_reason(exc)}") from None
+
+
+def _write_all(buffer: Any, data: bytes) -> None:
+    """Write all of `data`: a pipe whose reader has gone takes part of a big write without an error (the
+    rest then raises), and a write that takes nothing more is a failure."""
+    view = memoryview(data)
+    while view:
+        written = buffer.write(view)
+        if not written:
+            raise OSError(errno.EPIPE, "standard output takes no more data")
+        view = view[written:]
 
 
 def _reason(exc: BaseException) -> str:
