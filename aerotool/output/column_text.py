@@ -191,6 +191,9 @@ def _texts(texts: list[str], indent: str | None) -> str:
     json's own string encoder, the list put together here (json.dumps costs ten times more for a row's warnings)."""
     if not texts:
         return "[]"
+    if not all(isinstance(t, str) for t in texts):  # (a row's warnings are texts; anything else as json writes it)
+        return (json.dumps(clean(texts), separators=(",", ":")) if indent is None
+                else json.dumps(clean(texts), indent=2).replace("\n", "\n" + indent))
     items = [encode_basestring_ascii(t) for t in texts]
     if indent is None:
         return "[" + ",".join(items) + "]"
@@ -221,18 +224,25 @@ def _flat_names(layout: Layout) -> list[str]:
     return names
 
 
-def _template(layout: Layout, keys: dict[str, str], depth: int | None) -> str:
-    """The %-template of one JSON row: its keys written out, ``%s`` for each value."""
+def _template(layout: Layout, keys: dict[str, str], depth: int | None, fixed: Sequence[str | None]) -> str:
+    """The %-template of one JSON row: its keys written out, and for each value its text where `fixed` gives
+    one (a value the same in every row), else ``%s``."""
     def key(k: str) -> str:
         return json.dumps(keys.get(k, k)).replace("%", "%%")
 
+    slots = iter(fixed)
+
+    def value() -> str:
+        text = next(slots)
+        return "%s" if text is None else text.replace("%", "%%")
+
     if depth is None:
-        parts = [f"{key(e)}:%s" if isinstance(e, str) else
-                 f"{key(e[0])}:{{" + ",".join(f"{key(s)}:%s" for s, _ in e[1]) + "}" for e in layout]
+        parts = [f"{key(e)}:{value()}" if isinstance(e, str) else
+                 f"{key(e[0])}:{{" + ",".join(f"{key(s)}:{value()}" for s, _ in e[1]) + "}" for e in layout]
         return "{" + ",".join(parts) + "}"
     pad, inner = "  " * (depth + 1), "  " * (depth + 2)
-    parts = [f"{pad}{key(e)}: %s" if isinstance(e, str) else
-             f"{pad}{key(e[0])}: {{\n" + ",\n".join(f"{inner}{key(s)}: %s" for s, _ in e[1]) + f"\n{pad}}}"
+    parts = [f"{pad}{key(e)}: {value()}" if isinstance(e, str) else
+             f"{pad}{key(e[0])}: {{\n" + ",\n".join(f"{inner}{key(s)}: {value()}" for s, _ in e[1]) + f"\n{pad}}}"
              for e in layout]
     return "  " * depth + "{\n" + ",\n".join(parts) + "\n" + "  " * depth + "}"
 
@@ -254,8 +264,7 @@ def _json_rows(columns: Mapping[str, Column], layout: Layout, throttle_unit: str
     cells = [_json_cells(columns[name], factor[k], throttle_unit, indent, memo) for name, k in zip(names, value_keys)]
     n = len(cells[0])
     same = [c.count(c[0]) == n for c in cells]  # given quantities, the height, most flags: written into the template
-    template = _template(layout, keys, depth) % tuple(c[0].replace("%", "%%") if k else "%s"
-                                                      for c, k in zip(cells, same))
+    template = _template(layout, keys, depth, [c[0] if k else None for c, k in zip(cells, same)])
     varying = [c for c, k in zip(cells, same) if not k]
     return list(map(template.__mod__, zip(*varying))) if varying else [template % ()] * n
 

@@ -101,3 +101,15 @@ def test_a_list_of_texts_is_written_as_json_dumps_writes_it(texts, indent):
     expected = (json.dumps(texts, separators=(",", ":")) if indent is None
                 else json.dumps(texts, indent=2).replace("\n", "\n" + indent))
     assert ct._texts(texts, indent) == expected
+
+
+@pytest.mark.parametrize("n", [1, 3])
+def test_percent_signs_in_keys_and_in_values_the_same_in_every_row(n):
+    """A value the same in every row is written into the row template: '%' in it, or in a key, stays text."""
+    cols = {"a%b": ct.number(np.arange(float(n))), "c%sd": ct.Column("text", ["x%sy"] * n),
+            "e%%": ct.Column("text", ["%"] * n), "f": ct.Column("texts", [("50% of %s",)] * n)}
+    layout = ["a%b", "c%sd", "e%%", "f"]
+    records = ct.records(cols, layout, range(n))
+    assert ct.jsonl_text(cols, layout) == jsonl_lines(records)
+    document = ct.json_document({"rows_of": "%s"}, ct.json_rows(cols, layout))
+    assert document.decode() == json_text({"rows_of": "%s", "rows": records})
