@@ -196,6 +196,9 @@ def _fixed_widths(t: Any, cells: Any) -> None:
     from rich.cells import cell_len
 
     _, headers, rows, *_ = cells
+    if not all(line.isprintable() for h in headers for line in h.split("\n")) or not all(
+            c.isprintable() for r in rows for c in r):
+        return  # a tab, a line break in a cell, a control character: rich's measure decides
     for j, column in enumerate(t.columns):
         if column.min_width is not None or column.max_width is not None:
             continue  # (a column that wraps within bounds keeps rich's measure)
@@ -206,12 +209,17 @@ def _one_row(t: Any, cells: Any) -> Any:
     """The same table drawn from one row of multi-line cells (each column's cells joined by newlines) where
     every column has its fixed width and every cell is one line: the same lines, drawn in half the time
     (rich lays out each cell on its own)."""
+    from dataclasses import fields
+
     title, headers, rows, caption, compact, keys = cells
-    if len(rows) < 2 or any("\n" in c for r in rows for c in r) or any(c.width is None for c in t.columns):
+    if (len(rows) < 2 or any(c.width is None for c in t.columns) or any(not any(r) for r in rows)
+            or t.show_lines or t.row_styles):  # (cells are printable: _fixed_widths saw to it)
         return t
     one = table(title, headers, [["\n".join(column) for column in zip(*rows)]], caption, compact, keys)
+    settings = [f.name for f in fields(t.columns[0]) if f.name not in ("header", "_index", "_cells")]
     for new, old in zip(one.columns, t.columns):
-        new.justify, new.width = old.justify, old.width
+        for name in settings:  # justify, width, and whatever else a caller set
+            setattr(new, name, getattr(old, name))
     return one
 
 
