@@ -90,14 +90,13 @@ def solve_chunks(n: int, solve: Callable[[slice], T], chunk: int, progress: Prog
     from concurrent.futures import ThreadPoolExecutor
 
     with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="aerotool-chunk") as pool:
-        futures = [pool.submit(solve, part) for part in parts]
         try:
+            futures = [pool.submit(solve, part) for part in parts]
             for part, future in zip(parts, futures):
                 results.append(future.result())
                 if progress is not None:
                     progress(part.stop, n)
-        except BaseException:
-            for future in futures:
-                future.cancel()
+        except BaseException:  # an error in a chunk, an interrupt: the chunks not started are dropped
+            pool.shutdown(wait=False, cancel_futures=True)
             raise
     return results

@@ -3,9 +3,10 @@
 numpy reduces a short last axis one tiny reduction per row: ``b.all(axis=-1)`` of an
 ``(n, 3)`` array costs ten times the three element-wise operations on its columns that give
 the same answer. The trim solver reduces such arrays at every Newton step, so it uses these.
-Each gives exactly what the numpy reduction gives (NaN propagates through the maximum, the
-norm overflows to inf); the norm sums the squares in order, as :mod:`aerotool.core.trim_scalar`
-does for one condition.
+The boolean reductions and the maximum give exactly what numpy's give (NaN propagates
+through the maximum, signed zeros as numpy keeps them). The norm sums the squares left to
+right, as :mod:`aerotool.core.trim_scalar` does for one condition (numpy's own may add them in
+another order, a rounding apart); it overflows to inf as numpy's does. For real arrays.
 """
 
 from __future__ import annotations

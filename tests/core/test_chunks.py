@@ -41,6 +41,23 @@ def test_results_in_order_with_progress(workers):
         assert seen_threads == {threading.get_ident()}
 
 
+def test_results_in_order_when_early_chunks_finish_last():
+    """The first chunks take longest: results and progress still come in the order of the conditions."""
+    import time
+
+    calls = []
+
+    parts = chunk_slices(10_000, 1000, 4)
+
+    def solve(part):
+        time.sleep(0.01 * (len(parts) - parts.index(part)))
+        return part.start
+
+    out = solve_chunks(10_000, solve, 1000, lambda done, total: calls.append(done), workers=4)
+    assert out == [p.start for p in parts]
+    assert calls == [p.stop for p in parts]
+
+
 def test_an_error_in_a_chunk_reaches_the_caller():
     def solve(part):
         if part.start > 0:

@@ -19,7 +19,10 @@ def test_like_numpy(a):
     with np.errstate(all="ignore"):
         np.testing.assert_array_equal(all_last(a > 0), (a > 0).all(axis=-1))
         np.testing.assert_array_equal(finite_last(a), np.isfinite(a).all(axis=-1))
-        np.testing.assert_array_equal(max_last(a), a.max(axis=-1))  # NaN where numpy has NaN
+        got, expected = np.atleast_1d(max_last(a)), np.atleast_1d(a.max(axis=-1))
+        both_nan = np.isnan(got) & np.isnan(expected)
+        np.testing.assert_array_equal(np.isnan(got), np.isnan(expected))
+        np.testing.assert_array_equal(got.view(np.int64)[~both_nan], expected.view(np.int64)[~both_nan])  # -0.0
 
 
 @given(hnp.arrays(np.float64, st.tuples(st.integers(1, 50), st.just(3)),
@@ -29,8 +32,8 @@ def test_norm_sums_in_order(a):
     with np.errstate(all="ignore"):
         got = norm_last(a)
         expected = np.sqrt((a[:, 0] * a[:, 0] + a[:, 1] * a[:, 1]) + a[:, 2] * a[:, 2])
-        np.testing.assert_array_equal(got, expected)
-        np.testing.assert_allclose(got, np.linalg.norm(a, axis=-1), rtol=1e-15)
+        np.testing.assert_array_equal(got.view(np.int64), expected.view(np.int64))  # bit for bit (NaN: the same)
+        np.testing.assert_allclose(got, np.linalg.norm(a, axis=-1), rtol=1e-15)  # numpy's, to rounding
 
 
 def test_an_empty_last_axis_is_refused():

@@ -119,14 +119,20 @@ def test_many_chunks_and_progress(cessna):
         assert rows.elevator_rad[i] == pytest.approx(single.solution.elevator_rad, rel=1e-10)
 
 
-def test_threads_give_the_same_numbers(cessna, transport):
-    """Chunks solved in threads: every array equal bit for bit to one thread's, every text equal."""
+@pytest.mark.parametrize(("chunk", "workers"), [(2000, 2), (700, 3), (5000, 1)])
+def test_threads_and_chunks_give_the_same_numbers(cessna, transport, monkeypatch, chunk, workers):
+    """Chunks of other sizes, solved in threads: every array equal bit for bit to one whole batch's, every
+    text equal (4100 conditions: one batch, or 4, 6 or 1 chunks)."""
+    import aerotool.core.trim as core_trim
+
     V = np.linspace(60.0, 330.0, 4100)  # with a slow branch, rows without a trim and warnings
     for ac in (cessna, transport):
         spec = TrimSpec.level(V_ft_s=150.0)
+        monkeypatch.setattr(core_trim, "CHUNK", 5000)
         one = trim_many(ac, spec, {"V_ft_s": V}, workers=1)
+        monkeypatch.setattr(core_trim, "CHUNK", chunk)
         calls: list[int] = []
-        many = trim_many(ac, spec, {"V_ft_s": V}, workers=3, progress=lambda d, t, seen=calls: seen.append(d))
+        many = trim_many(ac, spec, {"V_ft_s": V}, workers=workers, progress=lambda d, t, seen=calls: seen.append(d))
         assert calls == sorted(calls) and calls[-1] == V.size
         for name in ("V_ft_s", "alpha_rad", "elevator_rad", "throttle", "thrust_lb", "CL", "CD", "residual",
                      "static_margin", "n_solutions", "solved"):
