@@ -53,6 +53,16 @@ def _refuse_flight_options(opts: SimulateOptions) -> None:
         raise InputError("--pivot needs --speed: the fixed wind speed, e.g. --speed 400")
 
 
+def _one_aircraft(sets: list[str] | None) -> None:
+    """The pivot swings one aircraft: a ``--set`` list or range is refused by name (its positions are --x-cm)."""
+    from aerotool.model.overrides import swept_override
+
+    for s in sets or ():
+        if swept_override(s) is not None:
+            raise InputError(f"--set {s}: --pivot swings one aircraft, so --set takes one value here; the pivot "
+                             "positions are a list in --x-cm")
+
+
 def run_pivot(opts: SimulateOptions) -> None:
     """Check, parse, integrate (3.36), render, write."""
     outputs = pivot_plan(opts)
@@ -60,6 +70,7 @@ def run_pivot(opts: SimulateOptions) -> None:
     _refuse_flight_options(opts)
     assert opts.trim.speed is not None
     run = opts.run
+    _one_aircraft(run.sets)
     ac, h_ft = common.load(run.aircraft, run.sets, None, None, run.altitude, run.density)
     xs = np.array([ac.x_cm]) if run.x_cm is None else parsing.values("--x-cm", run.x_cm)
     common.check_cm("--x-cm", float(np.max(np.abs(xs))))

@@ -359,7 +359,7 @@ def load(ref: str, sets: list[str] | None, altitude: str | None, density: str | 
 
     for s in sets or ():
         swept = swept_override(s)
-        if swept is not None and swept.key == "mass.x_cm":
+        if (swept is not None and swept.key == "mass.x_cm") or s.partition("=")[0].strip() == "mass.x_cm":
             raise InputError("--set mass.x_cm: sweep-cm sweeps the mass centre itself; give the positions with --x-cm")
     return ranges.load_variants(ref, sets, None, None, altitude, density)
 

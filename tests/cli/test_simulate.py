@@ -447,3 +447,11 @@ def test_a_height_perturbation_is_reported_as_one() -> None:
                             "--json")).stdout)
     assert obj["perturbation"] == {"h_ft": 100.0}
     assert obj["initial"]["h_ft"] == 5100.0 and obj["condition"].endswith("+ perturbation")
+
+
+@pytest.mark.parametrize("value", ["0.1,0.2", "0:0.2:0.1"])
+def test_the_pivot_takes_one_value_per_set_key(value: str) -> None:
+    r = run("simulate", "transport", "--pivot", "--speed", "400", "--set", f"mass.x_cm={value}", "--duration", "1")
+    assert r.exit_code == 2
+    assert r.stderr.strip() == (f"aerotool: error: --set mass.x_cm={value}: --pivot swings one aircraft, so --set "
+                                "takes one value here; the pivot positions are a list in --x-cm")

@@ -237,8 +237,10 @@ def test_the_table_shows_the_set_values_of_each_row():
     assert max(len(line) for line in lines) <= 100
 
 
-def test_the_mass_centre_is_swept_by_x_cm_not_by_set():
-    r = runner.invoke(app, ["sweep-cm", "cessna182", "--x-cm", "0,0.1", "--set", "mass.x_cm=0,0.1"])
+@pytest.mark.parametrize("value", ["0,0.1", "0.05", " 0.05"])
+def test_the_mass_centre_is_swept_by_x_cm_not_by_set(value):
+    """A list, and a single value too (the sweep would overwrite it in every row without a word)."""
+    r = runner.invoke(app, ["sweep-cm", "cessna182", "--x-cm", "0,0.1", "--set", f"mass.x_cm={value}"])
     assert r.exit_code == 2 and "--x-cm" in r.stderr and len(r.stderr.strip().splitlines()) == 1
 
 
