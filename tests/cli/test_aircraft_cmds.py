@@ -9,6 +9,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+from si_support import FT, HP_KW, LBF, SLUG
 from typer.testing import CliRunner, Result
 
 from aerotool.cli.app import app
@@ -121,10 +122,6 @@ def test_validate_needs_a_file() -> None:
     assert result.exit_code == 2
 
 
-FT = 0.3048
-LBF = 4.4482216152605
-SLUG = LBF / FT
-HP_KW = 550 * FT * LBF / 1000
 BUNDLED = Path(__file__).resolve().parents[2] / "aerotool" / "aircraft"
 
 

@@ -16,14 +16,11 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from si_support import LBF
 from typer.testing import CliRunner, Result
 
 from aerotool.cli.app import app
 from aerotool.output import units
-
-LBF = 4.4482216152605
-FT = 0.3048
-SLUG = LBF / FT
 
 
 @pytest.fixture(autouse=True)

@@ -8,30 +8,19 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import pytest
+from si_support import FT, HP_KW, LBF, TOKEN, keys
 from typer.testing import CliRunner, Result
 
 from aerotool.cli.app import app
 
-FT = 0.3048
-LBF = 4.4482216152605
-HP_KW = 550 * FT * LBF / 1000
 IMPERIAL = re.compile(r"\b(ft|ft/s|hp|lb|slug)\b")
-TOKEN = re.compile(r"(?:^|_)(?:ft|ft2|ft3|lb|slug|hp)(?:_|$)")
 
 
 
-@pytest.fixture
-def close_figures() -> Iterator[None]:
-    """Close the figures a test kept instead of rendering (pyplot holds them otherwise)."""
-    yield
-    import matplotlib.pyplot as plt
-
-    plt.close("all")
 
 def run(*args: str, columns: int = 100) -> Result:
     return CliRunner(env={"COLUMNS": str(columns)}).invoke(app, ["handling", *args])
@@ -43,12 +32,6 @@ def json_of(*args: str) -> Any:
     return json.loads(r.stdout)
 
 
-def keys(obj: Any) -> set[str]:
-    if isinstance(obj, dict):
-        return set(obj) | {k for v in obj.values() for k in keys(v)}
-    if isinstance(obj, list):
-        return {k for v in obj for k in keys(v)}
-    return set()
 
 
 def test_criteria_are_the_same_in_si() -> None:

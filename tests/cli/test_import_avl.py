@@ -16,6 +16,7 @@ from typing import Any
 
 import pytest
 import typer
+from si_support import LBF
 from typer.core import TyperGroup
 from typer.testing import CliRunner, Result
 
@@ -231,8 +232,6 @@ def test_help_has_examples(run: Callable[..., Result]) -> None:
                  "--x-cm", "--json", "RUN.st"):
         assert word in result.stdout, word
 
-
-LBF = 4.4482216152605
 
 
 @pytest.fixture()

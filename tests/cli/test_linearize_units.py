@@ -11,45 +11,27 @@ import csv
 import io
 import json
 import re
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
+from si_support import FT, HP_KW, LBF, TOKEN, keys
 from typer.testing import CliRunner, Result
 
 from aerotool.cli.app import app
 
-FT = 0.3048
-LBF = 4.4482216152605
-HP_KW = 550 * FT * LBF / 1000
 STATE_FACTOR = {"V": FT, "h": FT, "alpha": 1.0, "theta": 1.0, "q": 1.0}
 INPUT_FACTOR = {"elevator": 1.0, "throttle": HP_KW, "u_gust": FT, "w_gust": FT, "u_gust_rate": FT, "w_gust_rate": FT}
 SI_UNITS = {"ft/s": "m/s", "ft": "m", "hp": "kW", "ft/s^2": "m/s^2"}
 BASE = ["linearize", "cessna182", "--throttle", "100"]
 
 
-TOKEN = re.compile(r"(?:^|_)(?:ft|ft2|ft3|lb|slug|hp)(?:_|$)")
-
-
-def keys(obj: Any) -> set[str]:
-    """Every key of a JSON value, nested ones included."""
-    if isinstance(obj, dict):
-        return set(obj) | {k for v in obj.values() for k in keys(v)}
-    if isinstance(obj, list):
-        return {k for v in obj for k in keys(v)}
-    return set()
 
 
 
-@pytest.fixture
-def close_figures() -> Iterator[None]:
-    """Close the figures a test kept instead of rendering (pyplot holds them otherwise)."""
-    yield
-    import matplotlib.pyplot as plt
 
-    plt.close("all")
+
 
 def run(*args: str, columns: int = 100) -> Result:
     return CliRunner(env={"COLUMNS": str(columns)}).invoke(app, list(args))

@@ -11,6 +11,7 @@ import math
 from collections.abc import Iterator
 
 import pytest
+from si_support import FT, LBF
 from typer.testing import CliRunner, Result
 
 from aerotool.cli.app import app
@@ -165,8 +166,6 @@ def test_set_range_rows_equal_single_runs() -> None:
         assert row["weight_lb"] == row["mass.weight"]
 
 
-LBF = 4.4482216152605
-FT = 0.3048
 KG_M3_PER_SLUG_FT3 = LBF / FT / FT**3
 
 

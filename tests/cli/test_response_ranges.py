@@ -12,44 +12,27 @@ import csv
 import io
 import json
 import math
-import re
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
+from si_support import FT, TOKEN, keys
 from typer.testing import CliRunner, Result
 
 from aerotool.cli.app import app
 
-FT = 0.3048
 QUESTION = ["--output", "theta", "--step", "-1", "--duration", "30", "--dt", "0.1", "--frequencies", "0.1,1,10"]
 RANGED = ["cessna182", "--throttle", "100", "--speed", "40,150,200", "--set", "mass.x_cm=-0.05,0.05", *QUESTION]
 SAME = ("input", "output", "units", "num", "den", "poles", "zeros", "gain", "dc_gain", "states", "frequency_rad_s",
         "magnitude_db", "phase_deg", "kind", "amplitude", "step_info")
 
 
-TOKEN = re.compile(r"(?:^|_)(?:ft|ft2|ft3|lb|slug|hp)(?:_|$)")
-
-
-def keys(obj: Any) -> set[str]:
-    """Every key of a JSON value, nested ones included."""
-    if isinstance(obj, dict):
-        return set(obj) | {k for v in obj.values() for k in keys(v)}
-    if isinstance(obj, list):
-        return {k for v in obj for k in keys(v)}
-    return set()
 
 
 
-@pytest.fixture
-def close_figures() -> Iterator[None]:
-    """Close the figures a test kept instead of rendering (pyplot holds them otherwise)."""
-    yield
-    import matplotlib.pyplot as plt
 
-    plt.close("all")
+
 
 def run(*args: str, columns: int = 120) -> Result:
     return CliRunner(env={"COLUMNS": str(columns)}).invoke(app, ["response", *args])

@@ -12,30 +12,20 @@ import io
 import json
 import math
 import re
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
+from si_support import FT, HP_KW, TOKEN, keys
 from typer.testing import CliRunner, Result
 
 from aerotool.cli.app import app
 
-FT = 0.3048
-HP_KW = 550 * FT * 4.4482216152605 / 1000
 BASE = ["response", "cessna182", "--throttle", "100"]
-TOKEN = re.compile(r"(?:^|_)(?:ft|ft2|ft3|lb|slug|hp)(?:_|$)")
 
 
 
-@pytest.fixture
-def close_figures() -> Iterator[None]:
-    """Close the figures a test kept instead of rendering (pyplot holds them otherwise)."""
-    yield
-    import matplotlib.pyplot as plt
-
-    plt.close("all")
 
 def run(*args: str, columns: int = 100) -> Result:
     return CliRunner(env={"COLUMNS": str(columns)}).invoke(app, list(args))
@@ -47,12 +37,6 @@ def json_of(*args: str) -> Any:
     return json.loads(r.stdout)
 
 
-def keys(obj: Any) -> set[str]:
-    if isinstance(obj, dict):
-        return set(obj) | {k for v in obj.values() for k in keys(v)}
-    if isinstance(obj, list):
-        return {k for v in obj for k in keys(v)}
-    return set()
 
 
 CASES = [

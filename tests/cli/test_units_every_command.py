@@ -16,14 +16,11 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from si_support import FT, HP_KW, LBF, SLUG, keys
 from typer.testing import CliRunner, Result
 
 from aerotool.cli.app import app
 
-FT = 0.3048
-LBF = 4.4482216152605
-SLUG = LBF / FT
-HP_KW = 550 * FT * LBF / 1000
 IMPERIAL_TOKEN = re.compile(r"(?:^|_)(?:ft|ft2|ft3|lb|lbf|slug|hp)(?:_|$)")
 
 
@@ -37,13 +34,6 @@ def json_of(*args: str, env: dict[str, str] | None = None) -> Any:
     return json.loads(result.stdout)
 
 
-def keys(obj: Any) -> set[str]:
-    """Every key of a JSON value, nested ones included."""
-    if isinstance(obj, dict):
-        return set(obj) | {k for v in obj.values() for k in keys(v)}
-    if isinstance(obj, list):
-        return {k for v in obj for k in keys(v)}
-    return set()
 
 
 def get(obj: Any, path: str) -> Any:

@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from si_support import FT, HP_KW
 
 from aerotool.core.aircraft import Aircraft
 from aerotool.core.errors import ParameterError
 from aerotool.core.linear import linearize, rescaled
 from aerotool.core.trim_spec import TrimSpec
 
-FT = 0.3048
-HP_KW = 550 * FT * 4.4482216152605 / 1000
 LEVEL_100HP = TrimSpec(gamma_rad=0.0, throttle=100.0)
 
 

@@ -6,14 +6,13 @@ import math
 
 import numpy as np
 import pytest
+from si_support import FT, HP_KW
 
 from aerotool.core.aircraft import Aircraft
 from aerotool.core.errors import ParameterError
 from aerotool.core.response import Question, response, response_many, scaled, scaled_transfer_function
 from aerotool.core.trim_spec import TrimSpec
 
-FT = 0.3048
-HP_KW = 550 * FT * 4.4482216152605 / 1000
 LEVEL_100HP = TrimSpec(throttle=100.0, gamma_rad=0.0)
 
 

@@ -8,13 +8,9 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from si_support import FT, HP_KW, LBF, SLUG
 
 from aerotool.output import units
-
-FT = 0.3048  # m, exact by definition
-LBF = 4.4482216152605  # N, exact by definition
-SLUG = LBF / FT  # kg: 1 lbf / (1 ft/s^2)
-HP_KW = 550 * FT * LBF / 1000  # 1 hp = 550 ft*lbf/s
 
 
 @pytest.fixture(autouse=True)
